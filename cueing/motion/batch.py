@@ -14,14 +14,15 @@ the others go on.  The kinematics (eq. 3, eq. 10) are the vectorized forms of
 
 from __future__ import annotations
 
+import mmap
 import time
 
 import numpy as np
 
 from ..constants import G
 from ..errors import ConvergenceError
-from ..platform.batch import leg_lengths_batch
-from ..platform.inverse import solve_pose
+from ..platform.batch import converge_batch, leg_lengths_batch
+from ..platform.inverse import _max_steps
 from ..washout.batch import batch_reason as washout_reason
 from ..washout.batch import batch_washouts
 from .batch_blocks import BatchInverse, BatchLimiter, BatchServo
@@ -30,6 +31,24 @@ from .loop import LoopRecord
 __all__ = ["BatchLoop", "batch_reason"]
 
 _REST = np.array([0.0, 0.0, -G])          # the cues a parked case is given (at rest)
+_CHUNK = 64                               # frames of cues made contiguous at a time
+_POPULATE = getattr(mmap, "MAP_POPULATE", None)
+
+
+def _record_table(shape):
+    """An uninitialised float table (n, B, width) for the whole batch record.
+
+    It is large (about 1 GB for 1000 cases of 3600 frames), and every byte of it is
+    written.  Where Linux offers ``MAP_POPULATE`` the table is mapped with its pages
+    faulted in by one call instead of page by page as the frames first touch them: on the
+    reference machine (a virtual machine) the lazy faults cost 75-870 us per frame of
+    1000 cases, the populated map 70-100 us (``docs/sweeps.md``).  Elsewhere np.empty.
+    """
+    nbytes = int(np.prod(shape)) * 8
+    if _POPULATE is None or nbytes < (16 << 20):
+        return np.empty(shape)
+    buf = mmap.mmap(-1, nbytes, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS | _POPULATE)
+    return np.frombuffer(buf, dtype=float).reshape(shape)
 
 
 def _same_geometry(a, b) -> bool:
@@ -74,6 +93,7 @@ class BatchLoop:
         self.platform = first.platform
         self.feedback = first.feedback
         self.B = len(self.loops)
+        self._bounds = _max_steps(self.platform)
 
     def _start(self, F, W):
         """Start every loop with its own code; the batch blocks then read their states."""
@@ -86,6 +106,7 @@ class BatchLoop:
         self.inverse = BatchInverse([lp.inverse for lp in lps])
         self._quantum = np.array([0.0 if lp.sensors is None else lp.sensors.quantum
                                   for lp in lps])[:, None]
+        self._exact_sensors = not (self._quantum > 0).any()
         self._L_act = np.array([lp._L_act for lp in lps], dtype=float)
         self._last_cmd = np.array([lp._last_cmd for lp in lps], dtype=float)
 
@@ -106,19 +127,24 @@ class BatchLoop:
         width = max(sl.stop for sl in columns.values())
         self._signal_start = columns["estimate"].stop if width > columns["estimate"].stop \
             else None
-        table = np.empty((n, B, width))                # frame-major: case b is table[:, b]
+        table = _record_table((n, B, width))           # frame-major: case b is table[:, b]
         frame_ns = np.zeros(n, dtype=np.int64)
         self._done = np.full(B, n, dtype=int)          # frames completed per case
         self._errors = {}
         finite = np.isfinite(F).all(2) & np.isfinite(W).all(2)        # (B, N)
+        all_finite = finite.all(axis=0)                                # (N,)
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             for k in range(n):
                 t0 = time.perf_counter_ns()
-                for b in np.flatnonzero(~finite[:, k] & (self._done == n)):
-                    self._fail(b, k, ValueError(f"non-finite aircraft cues at frame {k}"))
-                f_k, w_k = F[:, k], W[:, k]
-                dead = (self._done <= k)[:, None]
-                if dead.any():                         # parked cases: the cues of rest
+                if k % _CHUNK == 0:                    # cues frame-major, a chunk at a time
+                    Fc = np.ascontiguousarray(F[:, k:k + _CHUNK].transpose(1, 0, 2))
+                    Wc = np.ascontiguousarray(W[:, k:k + _CHUNK].transpose(1, 0, 2))
+                if not all_finite[k]:
+                    for b in np.flatnonzero(~finite[:, k] & (self._done == n)):
+                        self._fail(b, k, ValueError(f"non-finite aircraft cues at frame {k}"))
+                f_k, w_k = Fc[k % _CHUNK], Wc[k % _CHUNK]
+                if self._errors:                       # parked cases: the cues of rest
+                    dead = (self._done <= k)[:, None]
                     f_k, w_k = np.where(dead, _REST, f_k), np.where(dead, 0.0, w_k)
                 self._frame(k, t[k], f_k, w_k, table[k], columns)
                 frame_ns[k] = time.perf_counter_ns() - t0
@@ -155,7 +181,8 @@ class BatchLoop:
         neutral = self.platform.neutral_pose
         L_act = self._L_act if self.servo is None else self.servo.length
         q = self._quantum
-        L_meas = np.where(q > 0, np.round(L_act / np.where(q > 0, q, 1.0)) * q, L_act)
+        L_meas = L_act if self._exact_sensors else \
+            np.where(q > 0, np.round(L_act / np.where(q > 0, q, 1.0)) * q, L_act)
         pose_est, failed, errors = self.inverse.step(L_meas)
         for b, exc in errors.items():
             self._fail(b, k, exc)
@@ -185,16 +212,15 @@ class BatchLoop:
             row[:, self._signal_start:] = self.washout.frame_signals()
 
     def _command_pose(self, k, idx, L_cmd, pose_cmd):
-        """Poses of the limited lengths, converged from the last commands (cases ``idx``).
-
-        Solved case by case with the per-case loop's own solve: a converge-to-tolerance
-        stops at different iterates on different paths, and the batch must agree to 1e-12.
-        """
-        for b in idx.tolist():
-            pose, report = solve_pose(self.platform, L_cmd[b], guess=self._last_cmd[b],
-                                      tol=1e-12, check_stroke=False)
-            pose_cmd[b] = pose
-            if not report.converged and self._done[b] > k:
+        """Poses of the limited lengths (cases ``idx``), converged from the last commands
+        and polished as the per-case loop does (:func:`converge_batch`)."""
+        L = L_cmd[idx]
+        pose, residual, converged = converge_batch(*self.platform._a, self._last_cmd[idx], L,
+                                                   1e-12, self._bounds)
+        pose_cmd[idx] = pose
+        for j in np.flatnonzero(~converged):
+            b = int(idx[j])
+            if self._done[b] > k:
                 self._fail(b, k, ConvergenceError(
-                    f"the pose of the limited lengths {np.round(L_cmd[b], 6).tolist()} did "
-                    f"not converge (residual {float(report.residual):.3g} m)"))
+                    f"the pose of the limited lengths {np.round(L[j], 6).tolist()} did not "
+                    f"converge (residual {float(residual[j]):.3g} m)"))

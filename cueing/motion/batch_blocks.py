@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConvergenceError, SingularJacobianError
-from ..platform.batch import newton_step_batch
+from ..platform.batch import newton_step_batch, pivot_order
 from ..platform.inverse import PREDICTORS, _max_steps
 from .limiter import Intervention
 
@@ -164,6 +164,10 @@ class BatchInverse:
         self._history = [np.array([x._history[k] for x in inv], dtype=float)
                          for k in range(len(self._coef))]
         self._bounds = _max_steps(first.platform)
+        upper_h, lower = first.platform._a
+        order = pivot_order(upper_h, lower, first.platform.neutral_pose)
+        self._order = order                     # legs in LAPACK's pivot order at neutral
+        self._geom = (upper_h[order], lower[order])
 
     def step(self, L):
         """Measured lengths (B, 6) -> (estimates (B, 6), failed (B,) bool, errors {b: exc})."""
@@ -171,8 +175,9 @@ class BatchInverse:
         pose = h[0] if len(c) == 1 else sum(ck * hk for ck, hk in zip(c, h))
         failed = np.zeros(L.shape[0], dtype=bool)
         errors = {}
-        upper_h, lower = self.platform._a
-        L2 = L * L
+        upper_h, lower = self._geom
+        L2 = L[:, self._order]
+        L2 *= L2
         for _ in range(self.iterations):
             new, step, singular = newton_step_batch(upper_h, lower, pose, L2)
             for b in np.flatnonzero(singular & ~failed):
@@ -188,7 +193,7 @@ class BatchInverse:
                     f" the step {np.round(new[b] - pose[b], 3).tolist()} exceeds "
                     f"{self._bounds[0]:g} m / {self._bounds[1]:.4g} rad")
             failed |= bad
-            pose = np.where(failed[:, None], pose, new)
+            pose = np.where(failed[:, None], pose, new) if failed.any() else new
         self._history.insert(0, pose)
         self._history.pop()
         return pose, failed, errors

@@ -129,14 +129,23 @@ class Figure6Loop:
         self._geom = platform._a                     # (upper_h, lower) for the frame path
 
     def _command_pose(self, pose_req, lengths_cmd):
-        """The pose of the limited lengths, warm-started from the last command (close)."""
+        """The pose of the limited lengths, warm-started from the last command (close).
+
+        Converged to 1e-12 m, then one more Newton step (the polish): the pose of those
+        lengths to rounding whatever the path to it (the batched loop,
+        :func:`cueing.platform.batch.converge_batch`, takes another path and must agree).
+        """
         pose, report = solve_pose(self.platform, lengths_cmd, guess=self._last_cmd, tol=1e-12,
                                   check_stroke=False)
         if not report.converged:
             raise ConvergenceError(
                 f"the pose of the limited lengths {np.round(lengths_cmd, 6).tolist()} did not "
                 f"converge (residual {float(report.residual):.3g} m)")
-        return pose
+        try:
+            polished = kin.newton_step_single(*self._geom, pose, lengths_cmd * lengths_cmd)[0]
+        except np.linalg.LinAlgError:
+            return pose
+        return polished if np.isfinite(polished).all() else pose
 
     def _start(self, f0, w0):
         """Reset every block at the washout's trim for the first cues; returns the trim pose."""

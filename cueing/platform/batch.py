@@ -1,74 +1,109 @@
-"""Eq. (3) and one Newton-Raphson step of eq. (10) for B poses at once, laid out for speed.
+"""Eq. (3) and the Newton-Raphson step of eq. (10) for B poses at once, laid out for speed.
 
 The same arithmetic as :func:`~cueing.platform.kinematics.newton_step_single` (the
-homogeneous-coordinates form: one product gives every ``A_i + R`` and ``dA_i/dangle``),
-with the B poses along the last axis so that every operation is one pass over B values,
-and the B 6x6 systems of eq. (9) solved together by elimination (with LAPACK's pivoting
-solve for any system whose pivots are weak).  For the batched Figure 6 loop
-(:mod:`cueing.motion.batch`); agrees with the per-pose functions to rounding (tested).
+homogeneous-coordinates form: one product ``[A_i,m | 1] @ M`` gives every ``A_i + R`` and
+``dA_i/dangle``), with the B poses along the last axis so that the product is one matrix
+product for all B and every other operation one pass over B values, and the B 6x6 systems
+of eq. (9) solved together by elimination (with LAPACK's pivoting solve for any system
+whose pivots are weak).  For the batched Figure 6 loop (:mod:`cueing.motion.batch`);
+agrees with the per-pose functions to rounding (tested).
 
 Shapes: poses and lengths (B, 6); ``upper_h`` (6, 4) from
-:func:`~cueing.platform.kinematics.homogeneous_upper`, ``lower`` (6, 3).
+:func:`~cueing.platform.kinematics.homogeneous_upper`, ``lower`` (6, 3).  The legs may come
+in any order (rows of ``upper_h`` and ``lower``, columns of the lengths, permuted alike):
+the Newton step does not depend on the order of the equations, only the elimination's
+pivots do, which is what :func:`pivot_order` is for.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from scipy.linalg.lapack import dgetrf
 
 from ..rotation import euler_entries
 
-__all__ = ["leg_lengths_batch", "newton_step_batch"]
+__all__ = ["leg_lengths_batch", "newton_step_batch", "converge_batch", "pivot_order"]
 
 
-def _frame(upper_h, lower, pose, derivatives):
-    """l_i (3, 6, B) and, if asked, dA_i/d(psi, theta, phi) (3 angles, 3, 6, B)."""
-    P = pose.T                                      # (6, B)
-    cps, sps, cth, sth, cph, sph = (np.cos(P[3]), np.sin(P[3]), np.cos(P[4]), np.sin(P[4]),
-                                    np.cos(P[5]), np.sin(P[5]))
-    T = euler_entries(cps, sps, cth, sth, cph, sph)          # nine (B,)
-    a1, a2, a3 = (upper_h[:, j, None] for j in range(3))     # (6, 1)
-    # row form of A_i = T^T A_i,m: component j is a1 T1j + a2 T2j + a3 T3j (eq. 3)
-    l = np.empty((3, 6, P.shape[1]))
-    for j in range(3):
-        np.add(a1 * T[j] + a2 * T[3 + j] + a3 * T[6 + j], P[j] - lower[:, j, None], out=l[j])
+def _euler_block(pose, derivatives):
+    """``M`` (4, 3 or 12, B) of :func:`newton_step_single`, per pose:
+    ``[[T | dT/dpsi | dT/dtheta | dT/dphi], [R | 0]]`` (T of eq. 2, R the translation)."""
+    P = pose.T                                                # (6, B)
+    B = P.shape[1]
+    c, s = np.cos(P[3:6]), np.sin(P[3:6])                     # (psi, theta, phi)
+    T = euler_entries(c[0], s[0], c[1], s[1], c[2], s[2])    # nine (B,)
+    M = np.empty((4, 12 if derivatives else 3, B))
+    M[:3, :3] = np.reshape(T, (3, 3, B))
+    M[3, :3] = P[:3]
     if not derivatives:
-        return l, None
-    T11, T12, _, T21, T22, T23, T31, T32, T33 = T
-    d_psi = (-T12, T11, 0.0, -T22, T21, 0.0, -T32, T31, 0.0)
-    d_th = (-cps * sth, -sps * sth, -cth, cps * cth * sph, sps * cth * sph, -sth * sph,
-            cps * cth * cph, sps * cth * cph, -sth * cph)
-    d_ph = (0.0, 0.0, 0.0, T31, T32, T33, -T21, -T22, -T23)
-    dA = [[a1 * d[j] + a2 * d[3 + j] + a3 * d[6 + j] for j in range(3)]
-          for d in (d_psi, d_th, d_ph)]
-    return l, dA
+        return M
+    Tr = M[:3, :3]                                            # rows of T
+    M[:3, 3] = -Tr[:, 1]                                      # dT/dpsi: (-T_i2, T_i1, 0)
+    M[:3, 4] = Tr[:, 0]
+    M[:3, 5] = 0.0
+    M[0, 6], M[0, 7], M[0, 8] = -c[0] * s[1], -s[0] * s[1], -c[1]          # dT/dtheta
+    np.multiply(s[2], Tr[0], out=M[1, 6:9])                   # rows 2, 3: sphi, cphi x row 1
+    np.multiply(c[2], Tr[0], out=M[2, 6:9])
+    M[0, 9:12] = 0.0                                          # dT/dphi: (0, T_3j, -T_2j)
+    M[1, 9:12] = Tr[2]
+    np.negative(Tr[1], out=M[2, 9:12])
+    M[3, 3:] = 0.0
+    return M
+
+
+def _legs(upper_h, lower, pose, derivatives):
+    """``K`` (6, 4 or 1, 3, B): per leg l_i (eq. 3, ``K[:, 0]``) and dA_i/d(psi, theta, phi)."""
+    M = _euler_block(pose, derivatives)
+    K = (upper_h @ M.reshape(4, -1)).reshape(6, -1, 3, pose.shape[0])
+    K[:, 0] -= lower[:, :, None]                              # eq. (3): l_i = A_i + R - B_i
+    return K
 
 
 def leg_lengths_batch(upper_h, lower, pose):
     """|l_i| for B poses: pose (B, 6) -> (B, 6), m (eq. 3)."""
-    l, _ = _frame(upper_h, lower, pose, False)
-    return np.sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).T
+    l = _legs(upper_h, lower, pose, False)[:, 0]              # (6, 3, B)
+    return np.sqrt(l[:, 0] * l[:, 0] + l[:, 1] * l[:, 1] + l[:, 2] * l[:, 2]).T
 
 
-def _lu_solve(A, b):
-    """Gaussian elimination without row exchanges on (n, n, B) / (n, B), B systems at once.
+def pivot_order(upper_h, lower, pose):
+    """A leg order (6,) for which elimination without row exchanges takes LAPACK's partial
+    pivots of the Jacobian of eq. (9) at ``pose`` (6,): near that pose the batched solve's
+    pivots are then strong, and its pivoting fallback is rarely needed."""
+    K = _legs(upper_h, lower, np.asarray(pose, dtype=float)[None], True)[..., 0]
+    l = K[:, 0]                                               # (6, 3)
+    J = np.concatenate((l, np.einsum("iac,ic->ia", K[:, 1:], l)), axis=1)
+    ipiv = dgetrf(J)[1]
+    order = np.arange(6)
+    for k, p in enumerate(ipiv):                              # LAPACK's row interchanges
+        order[[k, p]] = order[[p, k]]
+    return order
 
-    Returns x (n, B) and a flag (B,) for the systems where a pivot was small against its
-    column (below 1e-2 of the largest entry): those need the pivoting solve.
+
+def _lu_solve(J, f):
+    """Gaussian elimination without row exchanges, B systems at once: J (n, n, B),
+    f (n, B) -> x (n, B) and a flag ``weak`` (B,).
+
+    ``weak`` marks the systems where a multiplier exceeded 100 in magnitude (a pivot below
+    1e-2 of an entry under it) or the result is not finite: those need the pivoting solve.
+    J and f are left as they are (the elimination works on an augmented copy ``[J | f]``).
     """
-    n = A.shape[0]
-    weak = np.zeros(A.shape[2], dtype=bool)
-    for k in range(n - 1):
-        piv = A[k, k]
-        weak |= np.abs(piv) < 1e-2 * np.abs(A[k:, k]).max(axis=0)
-        piv = np.where(piv == 0.0, 1.0, piv)
-        m = A[k + 1:, k] / piv                                    # (n-k-1, B)
-        A[k + 1:, k + 1:] -= m[:, None] * A[k, k + 1:][None]
-        b[k + 1:] -= m * b[k]
-    weak |= A[n - 1, n - 1] == 0.0
-    x = np.empty_like(b)
-    x[n - 1] = b[n - 1] / np.where(weak, 1.0, A[n - 1, n - 1])
-    for k in range(n - 2, -1, -1):
-        x[k] = (b[k] - (A[k, k + 1:] * x[k + 1:]).sum(0)) / np.where(weak, 1.0, A[k, k])
+    n, B = f.shape
+    A = np.empty((n, n + 1, B))
+    A[:, :n] = J
+    A[:, n] = f
+    worst = np.zeros(B)                                      # largest |multiplier| so far
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for k in range(n - 1):
+            m = A[k + 1:, k] / A[k, k]                        # multipliers (n-k-1, B)
+            np.maximum(worst, np.abs(m).max(axis=0), out=worst)
+            A[k + 1:, k + 1:] -= m[:, None] * A[k, k + 1:]
+        x = np.empty((n, B))
+        x[n - 1] = A[n - 1, n] / A[n - 1, n - 1]              # back substitution
+        for k in range(n - 2, -1, -1):
+            x[k] = (A[k, n] - (A[k, k + 1:n] * x[k + 1:]).sum(axis=0)) / A[k, k]
+    weak = ~(worst <= 100.0) | ~np.isfinite(x).all(axis=0)   # NaN multipliers count as weak
     return x, weak
 
 
@@ -76,16 +111,15 @@ def _solve(J, f):
     """Solve the B systems ``J_b x_b = f_b``; J (6, 6, B), f (6, B) -> x (B, 6), singular (B,).
 
     Elimination over the batch (:func:`_lu_solve`); the few systems with a weak pivot are
-    solved with LAPACK's pivoting ``gesv``, one by one, so a singular one flags only itself.
+    solved with LAPACK's pivoting ``gesv``, one by one, so that a singular one flags only
+    itself.
     """
-    Jb = np.ascontiguousarray(J.transpose(2, 0, 1))
-    fb = np.ascontiguousarray(f.T)
     x, weak = _lu_solve(J, f)
     x = np.ascontiguousarray(x.T)
-    singular = np.zeros(Jb.shape[0], dtype=bool)
+    singular = np.zeros(x.shape[0], dtype=bool)
     for b in np.flatnonzero(weak):
         try:
-            x[b] = np.linalg.solve(Jb[b], fb[b])
+            x[b] = np.linalg.solve(J[:, :, b], f[:, b])
         except np.linalg.LinAlgError:
             singular[b] = True
     return x, singular
@@ -99,13 +133,63 @@ def newton_step_batch(upper_h, lower, pose, lengths_sq):
     :func:`~cueing.platform.kinematics.newton_step_single`); ``singular`` (B,) flags an
     exactly singular Jacobian.
     """
-    l, dA = _frame(upper_h, lower, pose, True)
-    B = pose.shape[0]
-    J = np.empty((6, 6, B))                                   # leg, dof, case (eq. 9 / 2)
-    J[:, 0:3] = l.transpose(1, 0, 2)
-    for k in range(3):
-        J[:, 3 + k] = l[0] * dA[k][0] + l[1] * dA[k][1] + l[2] * dA[k][2]
-    f = l[0] * l[0] + l[1] * l[1] + l[2] * l[2] - lengths_sq.T          # eq. (6), (6, B)
+    new, step, singular, _ = _newton(upper_h, lower, pose, lengths_sq)
+    return new, step, singular
+
+
+def _newton(upper_h, lower, pose, lengths_sq):
+    """:func:`newton_step_batch`, also returning f of eq. (6) (6, B) at ``pose``."""
+    K = _legs(upper_h, lower, pose, True)                     # (6, 4, 3, B)
+    l = K[:, 0]                                               # (6, 3, B)
+    G = K[:, :, 0] * l[:, None, 0]                            # l.l and l.dA/dangle (6, 4, B)
+    G += K[:, :, 1] * l[:, None, 1]
+    G += K[:, :, 2] * l[:, None, 2]
+    f = G[:, 0] - lengths_sq.T                                # eq. (6), (6, B)
+    J = np.concatenate((l, G[:, 1:]), axis=1)                 # eq. (9) / 2, (leg, dof, B)
     delta, singular = _solve(J, f)
     step = 0.5 * delta                                        # J = 2 J_half
-    return pose - step, step, singular
+    return pose - step, step, singular, f
+
+
+def converge_batch(upper_h, lower, pose, lengths, tol, bounds, max_iterations=50):
+    """The converged inverse for B poses, case by case the rule of the per-pose
+    :func:`cueing.platform.inverse.solve_pose` (``tol`` given), then one more step.
+
+    Each case iterates eq. (10) from its ``pose`` (B, 6) until ``|f_i| <= tol min_j L_j``,
+    or, after a step shorter than ``sqrt(tol)``, until ``| |l_i| - L_i | <= tol``; it stops
+    on a singular Jacobian, on a step beyond ``bounds`` = (m, rad) (divergence: the last
+    estimate is kept) and after ``max_iterations``.  A converged case then takes one more
+    Newton step (the polish): its pose is the pose of ``lengths`` to rounding whatever the
+    path to it, so that this batch and the per-case loop agree to rounding.
+
+    Returns ``(pose (B, 6), residual (B,) m, converged (B,) bool)`` with the residual
+    ``max_i | |l_i| - L_i |`` before the polish.
+    """
+    pose = np.array(pose, dtype=float)
+    L2 = lengths * lengths
+    bound = tol * lengths.min(axis=1)
+    small, (t_max, a_max) = math.sqrt(tol), bounds
+    used = np.zeros(pose.shape[0], dtype=int)
+    active = np.arange(pose.shape[0])
+    while active.size:
+        new, step, singular, f = _newton(upper_h, lower, pose[active], L2[active])
+        s = np.abs(step)
+        take = ~(singular | (np.abs(f).max(axis=0) <= bound[active])
+                 | (used[active] == max_iterations))
+        take &= (s[:, :3].max(axis=1) <= t_max) & (s[:, 3:].max(axis=1) <= a_max) \
+            & np.isfinite(step.sum(axis=1))
+        moved = active[take]
+        pose[moved], used[moved] = new[take], used[moved] + 1
+        short = s[take].max(axis=1) < small                   # the next residual ~ step^2
+        if short.any():
+            close = np.abs(leg_lengths_batch(upper_h, lower, pose[moved[short]])
+                           - lengths[moved[short]]).max(axis=1) <= tol
+            take[np.flatnonzero(take)[short][close]] = False
+        active = active[take]
+    residual = np.abs(leg_lengths_batch(upper_h, lower, pose) - lengths).max(axis=1)
+    converged = residual <= tol
+    if converged.any():
+        new, _, singular, _ = _newton(upper_h, lower, pose[converged], L2[converged])
+        keep = ~singular & np.isfinite(new).all(axis=1)
+        pose[np.flatnonzero(converged)[keep]] = new[keep]
+    return pose, residual, converged
