@@ -4,10 +4,14 @@ kinematics; a case failing in a batch is recorded, the others go on."""
 import numpy as np
 import pytest
 
+from cueing.motion import batch as batch_module
 from cueing.motion.batch import BatchLoop, batch_reason
+from cueing.motion.loop import command_pose
 from cueing.platform import Platform
 from cueing.platform import kinematics as kin
-from cueing.platform.batch import leg_lengths_batch, newton_step_batch
+from cueing.platform.batch import converge_batch, leg_lengths_batch, newton_step_batch, \
+    pivot_order
+from cueing.platform.inverse import _max_steps
 from cueing.runs.batch import simulate_many
 from cueing.runs.config import config_from_dict
 from cueing.runs.simulate import prepare, simulate
@@ -33,7 +37,10 @@ def _configs(seed=3):
     return out
 
 
-def test_batch_equals_per_case_runs():
+@pytest.mark.parametrize("per_case_solves", [10, 0])
+def test_batch_equals_per_case_runs(monkeypatch, per_case_solves):
+    """Both ways of solving the limited poses (one by one, or as one batch) agree."""
+    monkeypatch.setattr(batch_module, "_PER_CASE_SOLVES", per_case_solves)
     cfgs = _configs()
     alone = []
     for c in cfgs:
@@ -107,6 +114,43 @@ def test_batched_kinematics_match_the_per_pose_functions():
         ref, _, ref_step = kin.newton_step_single(*plat._a, pose[k], L[k] ** 2)
         np.testing.assert_allclose(new[k], ref, rtol=0, atol=1e-13)
         np.testing.assert_allclose(step[k], ref_step, rtol=0, atol=1e-13)
+
+
+def test_converged_batch_equals_the_per_case_command_pose():
+    """converge_batch is the per-case solve and polish, from guesses 1 cm / 0.01 rad off
+    (path-independent to rounding), and it flags lengths no pose reaches."""
+    plat = Platform.langley()
+    rng = np.random.default_rng(4)
+    pose = plat.pose_from_excursion(rng.uniform(-1, 1, (30, 6)) * [0.3, 0.3, 0.2, 0.2, 0.2, 0.2])
+    L = plat.leg_lengths(pose)
+    guess = pose + rng.normal(0, 0.01, pose.shape)
+    L[-1] = plat.neutral_lengths * [1.0, 1.0, 1.0, 1.0, 1.0, 3.0]    # one leg three times long
+    got, residual, converged = converge_batch(*plat._a, guess, L, 1e-12, _max_steps(plat))
+    assert converged[:-1].all() and not converged[-1] and residual[-1] > 1e-3
+    for k in range(pose.shape[0] - 1):
+        np.testing.assert_allclose(got[k], command_pose(plat, L[k], guess[k]), rtol=0,
+                                   atol=1e-14)
+        np.testing.assert_allclose(got[k], pose[k], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(got[-1][None], got[-1:])      # finite, left as it ended
+
+
+def test_pivot_order_is_a_permutation_with_strong_pivots_at_neutral():
+    """In the pivot order LAPACK's partial pivoting of eq. (9) at neutral exchanges no rows
+    (scipy's LU, independent), and the Newton step is the one of the given order."""
+    from scipy.linalg import lu
+
+    plat = Platform.langley()
+    order = pivot_order(*plat._a, plat.neutral_pose)
+    assert sorted(order.tolist()) == list(range(6))
+    J = kin.nr_jacobian(plat.upper_points, plat.lower_points, plat.neutral_pose)
+    assert not np.array_equal(lu(J)[0], np.eye(6))            # the given order needs them
+    np.testing.assert_array_equal(lu(J[order])[0], np.eye(6))
+    upper_h, lower = plat._a
+    L = plat.neutral_lengths * 1.01
+    pose = plat.neutral_pose[None]
+    a = newton_step_batch(upper_h, lower, pose, (L * L)[None])[1]
+    b = newton_step_batch(upper_h[order], lower[order], pose, (L[order] ** 2)[None])[1]
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-15)
 
 
 def test_batch_rejects_mixed_structures():

@@ -27,7 +27,7 @@ from ..validation import check_array
 from .limiter import Limiter
 from .servo import MotionBase, Potentiometers
 
-__all__ = ["Figure6Loop", "LoopRecord", "LOOP_COLUMNS"]
+__all__ = ["Figure6Loop", "LoopRecord", "LOOP_COLUMNS", "command_pose"]
 
 
 #: The loop's own per-frame blocks, in table order, each (N, 6): the washout's request
@@ -98,6 +98,27 @@ def _check_histories(t, f, w):
     return t, f, w
 
 
+def command_pose(platform, lengths, guess):
+    """The pose (6,) of the limited lengths (6,), m, warm-started from ``guess`` (6,), the
+    last command (one frame away, so close).
+
+    Converged to 1e-12 m (:func:`solve_pose`), then one more Newton step of eq. (10) (the
+    polish): the pose of those lengths to rounding whatever the path to it, so that the
+    batched loop's own solve (:func:`cueing.platform.batch.converge_batch`) agrees with it.
+    Raises :class:`ConvergenceError` naming the lengths when it does not converge.
+    """
+    pose, report = solve_pose(platform, lengths, guess=guess, tol=1e-12, check_stroke=False)
+    if not report.converged:
+        raise ConvergenceError(
+            f"the pose of the limited lengths {np.round(lengths, 6).tolist()} did not "
+            f"converge (residual {float(report.residual):.3g} m)")
+    try:
+        polished = kin.newton_step_single(*platform._a, pose, lengths * lengths)[0]
+    except np.linalg.LinAlgError:
+        return pose
+    return polished if np.isfinite(polished).all() else pose
+
+
 class Figure6Loop:
     """Washout, limiter, extension transformation, servo, sensors and inverse, closed.
 
@@ -129,23 +150,8 @@ class Figure6Loop:
         self._geom = platform._a                     # (upper_h, lower) for the frame path
 
     def _command_pose(self, pose_req, lengths_cmd):
-        """The pose of the limited lengths, warm-started from the last command (close).
-
-        Converged to 1e-12 m, then one more Newton step (the polish): the pose of those
-        lengths to rounding whatever the path to it (the batched loop,
-        :func:`cueing.platform.batch.converge_batch`, takes another path and must agree).
-        """
-        pose, report = solve_pose(self.platform, lengths_cmd, guess=self._last_cmd, tol=1e-12,
-                                  check_stroke=False)
-        if not report.converged:
-            raise ConvergenceError(
-                f"the pose of the limited lengths {np.round(lengths_cmd, 6).tolist()} did not "
-                f"converge (residual {float(report.residual):.3g} m)")
-        try:
-            polished = kin.newton_step_single(*self._geom, pose, lengths_cmd * lengths_cmd)[0]
-        except np.linalg.LinAlgError:
-            return pose
-        return polished if np.isfinite(polished).all() else pose
+        """The pose of the limited lengths (:func:`command_pose`, from the last command)."""
+        return command_pose(self.platform, lengths_cmd, self._last_cmd)
 
     def _start(self, f0, w0):
         """Reset every block at the washout's trim for the first cues; returns the trim pose."""

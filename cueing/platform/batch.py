@@ -159,23 +159,29 @@ def converge_batch(upper_h, lower, pose, lengths, tol, bounds, max_iterations=50
     or, after a step shorter than ``sqrt(tol)``, until ``| |l_i| - L_i | <= tol``; it stops
     on a singular Jacobian, on a step beyond ``bounds`` = (m, rad) (divergence: the last
     estimate is kept) and after ``max_iterations``.  A converged case then takes one more
-    Newton step (the polish): its pose is the pose of ``lengths`` to rounding whatever the
-    path to it, so that this batch and the per-case loop agree to rounding.
+    Newton step (the polish; for a case stopped by f it is the step computed with that f):
+    its pose is the pose of ``lengths`` to rounding whatever the path to it, so that this
+    batch and the per-case loop agree to rounding.
 
-    Returns ``(pose (B, 6), residual (B,) m, converged (B,) bool)`` with the residual
-    ``max_i | |l_i| - L_i |`` before the polish.
+    Returns ``(pose (B, 6), residual (B,) m, converged (B,) bool)``; the residual
+    ``max_i | |l_i| - L_i |`` is before the polish.
     """
     pose = np.array(pose, dtype=float)
     L2 = lengths * lengths
     bound = tol * lengths.min(axis=1)
     small, (t_max, a_max) = math.sqrt(tol), bounds
     used = np.zeros(pose.shape[0], dtype=int)
+    polished = pose.copy()
+    by_f = np.zeros(pose.shape[0], dtype=bool)               # converged by f (polished)
     active = np.arange(pose.shape[0])
     while active.size:
         new, step, singular, f = _newton(upper_h, lower, pose[active], L2[active])
         s = np.abs(step)
-        take = ~(singular | (np.abs(f).max(axis=0) <= bound[active])
-                 | (used[active] == max_iterations))
+        done_f = ~singular & (np.abs(f).max(axis=0) <= bound[active])
+        ok = ~singular & np.isfinite(new).all(axis=1)
+        by_f[active[done_f]] = True
+        polished[active[done_f & ok]] = new[done_f & ok]
+        take = ~(singular | done_f | (used[active] == max_iterations))
         take &= (s[:, :3].max(axis=1) <= t_max) & (s[:, 3:].max(axis=1) <= a_max) \
             & np.isfinite(step.sum(axis=1))
         moved = active[take]
@@ -188,8 +194,10 @@ def converge_batch(upper_h, lower, pose, lengths, tol, bounds, max_iterations=50
         active = active[take]
     residual = np.abs(leg_lengths_batch(upper_h, lower, pose) - lengths).max(axis=1)
     converged = residual <= tol
-    if converged.any():
-        new, _, singular, _ = _newton(upper_h, lower, pose[converged], L2[converged])
+    rest = np.flatnonzero(converged & ~by_f)                  # converged otherwise: polish
+    if rest.size:
+        new, _, singular, _ = _newton(upper_h, lower, pose[rest], L2[rest])
         keep = ~singular & np.isfinite(new).all(axis=1)
-        pose[np.flatnonzero(converged)[keep]] = new[keep]
-    return pose, residual, converged
+        polished[rest[keep]] = new[keep]
+    polished[~converged] = pose[~converged]
+    return polished, residual, converged
