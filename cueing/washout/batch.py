@@ -1,14 +1,21 @@
 """Many washouts of one type stepped together: one frame for B cases as arrays.
 
 A batch is built from B washouts that have each been :meth:`reset` at their own trim (so
-every start-up detail is the per-case code's); it then reads their states into arrays of
-shape (B, ...) and steps all B cases per frame with array operations.  The result equals
-B separate :meth:`step` calls to rounding (``tests/test_batch.py`` checks 1e-12 on whole
-loop runs).
+every start-up detail is the per-case code's); it then reads their states into arrays and
+steps all B cases per frame with array operations.  The result equals B separate
+:meth:`step` calls to rounding (``tests/test_batch.py`` checks 1e-12 on whole loop runs).
+
+Layout (speed): inside the batch every quantity is feature-major, one contiguous row of B
+values per quantity, and a frame writes into buffers allocated once (numpy's per-call cost
+and fresh large arrays, not arithmetic, dominate at B ~ 1000).  One register array ``xu``
+(n + 12, B) holds the filter states and everything a frame computes before the filter
+product: rows ``[0, n)`` the states, then ``f_s`` (3), ``w_s`` (3), ``a_I`` (3) and
+``beta_dot`` (3) (see :data:`_REG`).  The stacked filter matrix of each case is rewritten
+over these rows, keeping only the outputs the pose needs (:data:`_OUTPUTS`).
 
 Batched types are listed in :data:`BATCHED`; :func:`batch_washouts` returns None for any
-other (the caller then runs those cases one by one).  Shapes: cues ``f``, ``w`` (B, 3),
-attitudes (B, 3) ``(psi, theta, phi)``, poses (B, 6).
+other (the caller then runs those cases one by one).  Shapes at the interface: cues ``f``,
+``w`` (B, 3), attitudes (B, 3) ``(psi, theta, phi)``, poses (B, 6).
 """
 
 from __future__ import annotations
@@ -20,54 +27,82 @@ from .classical import ClassicalWashout
 
 __all__ = ["ClassicalBatch", "BATCHED", "batch_washouts", "batch_reason"]
 
+#: Register rows after the n states: name -> offset of its 3 rows.
+_REG = {"f_s": 0, "w_s": 3, "a_I": 6, "beta_dot": 9}
+_N_REG = 12
+#: The block inputs ``[a_I (3), beta_dot (3), f_s,x, f_s,y]`` as register offsets.
+_INPUT_REG = (6, 7, 8, 9, 10, 11, 0, 1)
+#: The block outputs a frame uses, in this order: surge, sway, heave positions, yaw angle,
+#: pitch and roll high-pass angles (the pose before the tilt), the two tilt low-passes.
+_OUTPUTS = (0, 3, 6, 9, 11, 13, 15, 16)
 
-def _padded_block(block, n_max):
-    """The stacked ``[[A, B], [C, D]]`` of one case with its states padded to ``n_max``."""
-    n, m, p = block.n_states, block.n_inputs, block.n_outputs
-    M = np.zeros((n_max + p, n_max + m))
-    M[:n, :n], M[:n, n_max:] = block.A, block.B
-    M[n_max:, :n], M[n_max:, n_max:] = block.C, block.D
+
+def _register_matrix(block, n_max):
+    """One case's ``[[A, B], [C_used, D_used]]`` over the registers, (n_max + 8, n_max + 12):
+    states padded to ``n_max``, inputs at their register rows, the outputs of _OUTPUTS."""
+    n, out = block.n_states, list(_OUTPUTS)
+    inputs = n_max + np.array(_INPUT_REG)
+    M = np.zeros((n_max + len(out), n_max + _N_REG))
+    M[:n, :n], M[:n, inputs] = block.A, block.B
+    M[n_max:, :n], M[n_max:, inputs] = block.C[out], block.D[out]
     return M
+
+
+def _state_order(Ms, n):
+    """A relabelling of the n states (old index per new one), widest matrix rows first:
+    then in every slot of :class:`_SparseProduct` the state rows that take part are a
+    prefix.  The batch keeps its states in this order (a permutation, exact)."""
+    width = np.any(Ms[:, :n] != 0.0, axis=0).sum(1)
+    return np.argsort(-width, kind="stable")
 
 
 class _SparseProduct:
     """``z_b = M_b @ xu_b`` for B matrices sharing one sparsity pattern (block diagonal).
 
     Each row of a block-diagonal ``[[A, B], [C, D]]`` has a few non-zero columns (its
-    filter's states and input): with those columns gathered per row, padded to the widest
-    row, a frame is one gather and one multiply-add over (rows, width, B).  When all B
-    matrices are equal, one dense matrix product instead.
+    filter's states and input).  Slot j holds the j-th non-zero of every row that has one,
+    for the rows ``[0, P_j)`` (rows without one in that range get a zero entry); all slots
+    are gathered from ``xu`` (cols, B) in one take, multiplied by their values (E, B) (or
+    (E, 1) when all B matrices are equal), and slot j >= 1 is added onto the first P_j
+    rows: ``z[r] = ((v_0 x_0 + v_1 x_1) + v_2 x_2) + ...`` in column order.
     """
 
-    def __init__(self, Ms):
+    def __init__(self, Ms, B):
         Ms = np.asarray(Ms)                         # (B, rows, cols)
-        self.same = bool(np.all(Ms == Ms[:1]))
-        if self.same:
-            self.MT = np.ascontiguousarray(Ms[0].T)
-            return
         nz = np.any(Ms != 0.0, axis=0)              # (rows, cols)
-        width = max(int(nz.sum(1).max()), 1)
         rows = Ms.shape[1]
-        cols = np.zeros((rows, width), dtype=np.intp)
-        values = np.zeros((rows, width, Ms.shape[0]))
-        for r in range(rows):
-            c = np.flatnonzero(nz[r])
-            cols[r, :c.size] = c
-            values[r, :c.size] = Ms[:, r, c].T
-        self.cols, self.values = cols, values
+        per_row = [np.flatnonzero(nz[r]) for r in range(rows)]
+        width = np.array([c.size for c in per_row])
+        cols, values, self.slots = [], [], []
+        for j in range(max(int(width.max()), 1)):
+            wide = np.flatnonzero(width > j)
+            P = rows if j == 0 else int(wide[-1]) + 1
+            c = np.array([per_row[r][j] if width[r] > j else 0 for r in range(P)])
+            v = Ms[:, np.arange(P), c].T            # (P, B): the pad entries are zeros
+            v[width[:P] <= j] = 0.0
+            self.slots.append((sum(len(x) for x in cols), P))
+            cols.append(c)
+            values.append(v)
+        self.cols = np.concatenate(cols)
+        values = np.concatenate(values)
+        same = bool(np.all(values == values[:, :1]))
+        self.values = np.ascontiguousarray(values[:, :1] if same else values)
+        self.rows = rows
+        self._g = np.empty((self.cols.size, B))
 
     def __call__(self, xu):
-        """xu (B, cols) -> z (B, rows)."""
-        if self.same:
-            return xu @ self.MT
-        g = xu.T[self.cols]                          # (rows, width, B)
+        """xu (cols, B) -> z (rows, B), a view of a buffer the next call overwrites."""
+        g = self._g
+        np.take(xu, self.cols, axis=0, out=g, mode="clip")
         g *= self.values
-        return g.sum(axis=1).T
+        for start, P in self.slots[1:]:
+            g[:P] += g[start:start + P]
+        return g[:self.rows]
 
 
 class ClassicalBatch:
     """B :class:`ClassicalWashout` cases stepped as arrays (their module docstring gives
-    the algorithm; this is the same frame, written over a leading case axis).
+    the algorithm; this is the same frame, written over a trailing case axis).
 
     Parameters
     ----------
@@ -80,35 +115,46 @@ class ClassicalBatch:
 
     def __init__(self, washouts):
         ws = list(washouts)
-        self.B = len(ws)
+        B = self.B = len(ws)
         self.dt = ws[0].dt
-        n_max = max(w.block.n_states for w in ws)
-        self.n = n_max
-        self._product = _SparseProduct([_padded_block(w.block, n_max) for w in ws])
-        col = lambda values: np.array(values, dtype=float)[:, None]   # noqa: E731
-        lim = np.array([w._lim for w in ws], dtype=float)           # (B, 6, 3)
-        self._gain = lim[:, :, 0]
-        inf = np.isinf(lim[:, :, 1])
-        self._linear = inf                                          # no limit on that axis
-        self._kl = np.where(inf, 0.0, lim[:, :, 1])
-        self._span = np.where(inf, 1.0, lim[:, :, 2])
-        self._g = col([w.g for w in ws])
-        self._tilt_on = np.array([w._tilt_on for w in ws], dtype=bool)[:, None]
-        self._sin_max = col([w._sin_max for w in ws])
-        self._rate_limit = col([w._rate_limit for w in ws])
-        self._dtilt = col([w._dtilt for w in ws])
+        n = self.n = max(w.block.n_states for w in ws)
+        Ms = np.array([_register_matrix(w.block, n) for w in ws])
+        self._order = _state_order(Ms, n)
+        rc = np.concatenate([self._order, np.arange(n, Ms.shape[1])])
+        cc = np.concatenate([self._order, np.arange(n, Ms.shape[2])])
+        self._product = _SparseProduct(Ms[:, rc][:, :, cc], B)
+        row = lambda values: np.array(values, dtype=float)   # noqa: E731  (B,) per case
+        lim = np.array([w._lim for w in ws], dtype=float).transpose(1, 2, 0)    # (6, 3, B)
+        linear = np.isinf(lim[:, 1])                 # no limit on that axis: |u| <= inf
+        self._gain = lim[:, 0].copy()
+        self._kl = lim[:, 1].copy()
+        self._span = np.where(linear, 1.0, lim[:, 2])
+        self._g = row([w.g for w in ws])
+        self._tilt_off = np.flatnonzero([not w._tilt_on for w in ws])
+        self._sin_max = row([w._sin_max for w in ws])
+        self._rate_limit = row([w._rate_limit for w in ws])
+        self._dtilt = row([w._dtilt for w in ws])
+        self._xu = np.zeros((n + _N_REG, B))         # the registers (module docstring)
+        self._f_s, self._w_s, self._a_I, self._beta_dot = (
+            self._xu[n + i:n + i + 3] for i in _REG.values())
+        self._fw_s = self._xu[n:n + 6]               # f_s and w_s, the limiter's output
+        self._u = np.empty((6, B))                   # scaled deviations from trim
+        self._a = np.empty((6, B))
+        self._cos, self._sin = np.empty((3, B)), np.empty((3, B))
+        self._target, self._d = np.empty((2, B)), np.empty((2, B))
         self.load(ws)
 
     def load(self, washouts):
         """Read the per-case states (after each case's :meth:`ClassicalWashout.reset`)."""
         ws = list(washouts)
-        self._x = np.zeros((self.B, self.n))
+        x = np.zeros((self.B, self.n))
         for b, w in enumerate(ws):
-            self._x[b, :w.block.n_states] = w.block.state
-        self._cue0 = np.array([w._f0 + w._w0 for w in ws], dtype=float)     # (B, 6)
-        self._gI_trim = np.array([w._gI_trim for w in ws], dtype=float)
-        self._tilt = np.array([w._tilt for w in ws], dtype=float)          # (B, 2)
-        self.att = np.array([w._att for w in ws], dtype=float)             # (B, 3)
+            x[b, :w.block.n_states] = w.block.state
+        self._xu[:self.n] = x[:, self._order].T
+        self._cue0 = np.array([w._f0 + w._w0 for w in ws], dtype=float).T    # (6, B)
+        self._gI_trim = np.array([w._gI_trim for w in ws], dtype=float).T    # (3, B)
+        self._tilt = np.array([w._tilt for w in ws], dtype=float).T          # (2, B)
+        self.att = np.array([w._att for w in ws], dtype=float)               # (B, 3)
         self.tilt_rate = np.zeros((self.B, 2))
 
     def frame_signals(self):
@@ -117,34 +163,90 @@ class ClassicalBatch:
 
     def park(self, mask):
         """Put failed cases (bool (B,)) at rest, so their rows stay finite and harmless."""
-        self._x[mask] = 0.0
-        self._tilt[mask] = 0.0
+        self._xu[:self.n, mask] = 0.0
+        self._tilt[:, mask] = 0.0
         self.att[mask] = 0.0
 
-    def _scaled(self, f, w):
-        """Step 1 of the module docstring: ``f_s``, ``w_s`` (B, 3) each."""
-        u = self._gain * (np.hstack([f, w]) - self._cue0)
-        a = np.abs(u)
-        soft = np.copysign(self._kl + self._span * np.tanh((a - self._kl) / self._span), u)
-        s = np.where(self._linear | (a <= self._kl), u, soft) + self._cue0
-        return s[:, :3], s[:, 3:]
+    def _scale(self, f, w):
+        """Step 1 of the module docstring into the registers ``f_s``, ``w_s`` (6, B).
 
-    @staticmethod
-    def _euler_rates(att, w):
-        """``E(beta) w`` for (B, 3) attitudes and rates (the scalar code's formula)."""
-        th, ph = att[:, 1], att[:, 2]
-        p, q, r = w[:, 0], w[:, 1], w[:, 2]
-        sph, cph, cth = np.sin(ph), np.cos(ph), np.cos(th)
-        cth = np.where(np.abs(cth) < 1e-6, np.copysign(1e-6, cth), cth)
-        a = q * sph + r * cph
-        return np.column_stack([a / cth, q * cph - r * sph, p + a * np.sin(th) / cth])
+        ``s = c0 + L(K (c - c0))`` per axis with the smooth limit written without a
+        branch: ``L(u) = sign(u) (min(|u|, kl) + span tanh(max(|u| - kl, 0) / span))``,
+        which is ``u`` within the knee ``kl`` (``|u| + 0``) and the limiter's curve beyond
+        it (an axis without a limit has ``kl = inf``, ``span = 1``: always within).
+        """
+        u, a, s = self._u, self._a, self._fw_s
+        np.subtract(f.T, self._cue0[:3], out=u[:3])
+        np.subtract(w.T, self._cue0[3:], out=u[3:])
+        u *= self._gain
+        np.abs(u, out=a)
+        np.subtract(a, self._kl, out=s)
+        np.maximum(s, 0.0, out=s)
+        s /= self._span
+        np.tanh(s, out=s)
+        s *= self._span
+        np.minimum(a, self._kl, out=a)
+        s += a
+        np.copysign(s, u, out=s)
+        s += self._cue0
 
-    def _tilt_target(self, flx, fly):
-        s, g = self._sin_max[:, 0], self._g[:, 0]
-        th = np.arcsin(np.clip(flx / g, -s, s))
-        ph = 0.0 - np.arcsin(np.clip(fly / (g * np.cos(th)), -s, s))
-        on = self._tilt_on[:, 0]
-        return np.column_stack([np.where(on, th, 0.0), np.where(on, ph, 0.0)])
+    def _frame_inputs(self, att):
+        """Steps 2 and 4 of the module docstring: the registers ``a_I = T(beta)^T f_s +
+        g_I - a_trim`` and ``beta_dot = E(beta) w_s`` (the scalar code's formulas) for
+        attitudes ``att`` (B, 3)."""
+        c, s = self._cos, self._sin
+        np.cos(att.T, out=c)
+        np.sin(att.T, out=s)
+        T = euler_entries(c[0], s[0], c[1], s[1], c[2], s[2])
+        fs, a_I = self._f_s, self._a_I
+        for j in range(3):                           # a_I_j = T_1j a + T_2j b + T_3j c
+            np.multiply(T[j], fs[0], out=a_I[j])
+            a_I[j] += T[3 + j] * fs[1]
+            a_I[j] += T[6 + j] * fs[2]
+        a_I += self._gI_trim
+        ws, rate = self._w_s, self._beta_dot
+        p, q, r = ws[0], ws[1], ws[2]
+        sth, sph, cph = s[1], s[2], c[2]
+        cth = np.abs(c[1])                           # |cos theta| kept >= 1e-6, its sign
+        np.maximum(cth, 1e-6, out=cth)
+        np.copysign(cth, c[1], out=cth)
+        a = q * sph
+        a += r * cph
+        np.divide(a, cth, out=rate[0])
+        np.multiply(q, cph, out=rate[1])
+        rate[1] -= r * sph
+        np.multiply(a, sth, out=rate[2])
+        rate[2] /= cth
+        rate[2] += p
+
+    def _tilt_step(self, flx, fly):
+        """Step 3: the tilt target of the low-passed ``f_s,x``, ``f_s,y`` (B,) each, then
+        the rate limit; updates the tilt (2, B) and :attr:`tilt_rate` (B, 2)."""
+        th, ph = tgt = self._target
+        s, g = self._sin_max, self._g
+        np.divide(flx, g, out=th)                    # theta* = asin(clip(f_lp,x / g))
+        np.maximum(th, -s, out=th)
+        np.minimum(th, s, out=th)
+        np.arcsin(th, out=th)
+        np.cos(th, out=ph)                           # phi* = -asin(clip(f_lp,y / (g cos)))
+        ph *= g
+        np.divide(fly, ph, out=ph)
+        np.maximum(ph, -s, out=ph)
+        np.minimum(ph, s, out=ph)
+        np.arcsin(ph, out=ph)
+        np.subtract(0.0, ph, out=ph)
+        if self._tilt_off.size:
+            tgt[:, self._tilt_off] = 0.0
+        d, dtilt, limit = self._d, self._dtilt, self._rate_limit
+        np.subtract(tgt, self._tilt, out=d)
+        rate = np.divide(d, self.dt, out=tgt)        # clipped: the limit where it acts
+        np.maximum(rate, -limit, out=rate)
+        np.minimum(rate, limit, out=rate)
+        np.maximum(d, -dtilt, out=d)                 # = sign(d) dtilt where |d| > dtilt
+        np.minimum(d, dtilt, out=d)
+        self._tilt += d
+        self.tilt_rate = np.empty((self.B, 2))
+        self.tilt_rate[:, 0], self.tilt_rate[:, 1] = rate
 
     def step(self, f, w, att=None):
         """One frame for all cases.
@@ -164,24 +266,15 @@ class ClassicalBatch:
             tilt rates (rad/s), the declared signal ``tilt_rate``.
         """
         att = self.att if att is None else att
-        fs, ws = self._scaled(f, w)
-        psi, th, ph = att[:, 0], att[:, 1], att[:, 2]
-        T11, T12, T13, T21, T22, T23, T31, T32, T33 = euler_entries(
-            np.cos(psi), np.sin(psi), np.cos(th), np.sin(th), np.cos(ph), np.sin(ph))
-        a, b, c = fs[:, 0], fs[:, 1], fs[:, 2]
-        a_I = np.column_stack([T11 * a + T21 * b + T31 * c, T12 * a + T22 * b + T32 * c,
-                               T13 * a + T23 * b + T33 * c]) + self._gI_trim
-        xu = np.hstack([self._x, a_I, self._euler_rates(att, ws), fs[:, :2]])
-        z = self._product(xu)
-        self._x = z[:, :self.n]
-        y = z[:, self.n:]
-        d = self._tilt_target(y[:, 15], y[:, 16]) - self._tilt
-        over = np.abs(d) > self._dtilt
-        d = np.where(over, np.copysign(self._dtilt, d), d)
-        self.tilt_rate = np.where(over, np.copysign(self._rate_limit, d), d / self.dt)
-        self._tilt = self._tilt + d
-        pose = np.column_stack([y[:, 0], y[:, 3], y[:, 6], y[:, 9], y[:, 11] + self._tilt[:, 0],
-                                y[:, 13] + self._tilt[:, 1]])
+        self._scale(f, w)
+        self._frame_inputs(att)
+        z = self._product(self._xu)
+        n = self.n
+        self._xu[:n] = z[:n]
+        y = z[n:]                                    # the outputs of _OUTPUTS, (8, B)
+        self._tilt_step(y[6], y[7])
+        y[4:6] += self._tilt
+        pose = y[:6].T.copy()
         self.att = pose[:, 3:6]
         return pose
 
