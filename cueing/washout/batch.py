@@ -131,9 +131,10 @@ class ClassicalBatch:
         self._span = np.where(linear, 1.0, lim[:, 2])
         self._g = row([w.g for w in ws])
         self._tilt_off = np.flatnonzero([not w._tilt_on for w in ws])
-        self._sin_max = row([w._sin_max for w in ws])
-        self._rate_limit = row([w._rate_limit for w in ws])
-        self._dtilt = row([w._dtilt for w in ws])
+        bounds = lambda v: (-row(v), row(v))        # noqa: E731  clip bounds (B,) each
+        self._sin_max = bounds([w._sin_max for w in ws])
+        self._rate_limit = bounds([w._rate_limit for w in ws])
+        self._dtilt = bounds([w._dtilt for w in ws])
         self._xu = np.zeros((n + _N_REG, B))         # the registers (module docstring)
         self._f_s, self._w_s, self._a_I, self._beta_dot = (
             self._xu[n + i:n + i + 3] for i in _REG.values())
@@ -142,6 +143,7 @@ class ClassicalBatch:
         self._a = np.empty((6, B))
         self._cos, self._sin = np.empty((3, B)), np.empty((3, B))
         self._target, self._d = np.empty((2, B)), np.empty((2, B))
+        self._th, self._ph = self._target
         self.load(ws)
 
     def load(self, washouts):
@@ -151,9 +153,10 @@ class ClassicalBatch:
         for b, w in enumerate(ws):
             x[b, :w.block.n_states] = w.block.state
         self._xu[:self.n] = x[:, self._order].T
-        self._cue0 = np.array([w._f0 + w._w0 for w in ws], dtype=float).T    # (6, B)
-        self._gI_trim = np.array([w._gI_trim for w in ws], dtype=float).T    # (3, B)
-        self._tilt = np.array([w._tilt for w in ws], dtype=float).T          # (2, B)
+        rows = lambda values: np.array(values, dtype=float).T.copy()    # noqa: E731
+        self._cue0 = rows([w._f0 + w._w0 for w in ws])                  # (6, B)
+        self._gI_trim = rows([w._gI_trim for w in ws])                  # (3, B)
+        self._tilt = rows([w._tilt for w in ws])                        # (2, B)
         self.att = np.array([w._att for w in ws], dtype=float)               # (B, 3)
         self.tilt_rate = np.zeros((self.B, 2))
 
@@ -222,28 +225,28 @@ class ClassicalBatch:
     def _tilt_step(self, flx, fly):
         """Step 3: the tilt target of the low-passed ``f_s,x``, ``f_s,y`` (B,) each, then
         the rate limit; updates the tilt (2, B) and :attr:`tilt_rate` (B, 2)."""
-        th, ph = tgt = self._target
-        s, g = self._sin_max, self._g
+        tgt, th, ph = self._target, self._th, self._ph
+        (lo, hi), g = self._sin_max, self._g
         np.divide(flx, g, out=th)                    # theta* = asin(clip(f_lp,x / g))
-        np.maximum(th, -s, out=th)
-        np.minimum(th, s, out=th)
+        np.maximum(th, lo, out=th)
+        np.minimum(th, hi, out=th)
         np.arcsin(th, out=th)
         np.cos(th, out=ph)                           # phi* = -asin(clip(f_lp,y / (g cos)))
         ph *= g
         np.divide(fly, ph, out=ph)
-        np.maximum(ph, -s, out=ph)
-        np.minimum(ph, s, out=ph)
+        np.maximum(ph, lo, out=ph)
+        np.minimum(ph, hi, out=ph)
         np.arcsin(ph, out=ph)
         np.subtract(0.0, ph, out=ph)
         if self._tilt_off.size:
             tgt[:, self._tilt_off] = 0.0
-        d, dtilt, limit = self._d, self._dtilt, self._rate_limit
+        d, (dlo, dhi), (rlo, rhi) = self._d, self._dtilt, self._rate_limit
         np.subtract(tgt, self._tilt, out=d)
         rate = np.divide(d, self.dt, out=tgt)        # clipped: the limit where it acts
-        np.maximum(rate, -limit, out=rate)
-        np.minimum(rate, limit, out=rate)
-        np.maximum(d, -dtilt, out=d)                 # = sign(d) dtilt where |d| > dtilt
-        np.minimum(d, dtilt, out=d)
+        np.maximum(rate, rlo, out=rate)
+        np.minimum(rate, rhi, out=rate)
+        np.maximum(d, dlo, out=d)                    # = sign(d) dtilt where |d| > dtilt
+        np.minimum(d, dhi, out=d)
         self._tilt += d
         self.tilt_rate = np.empty((self.B, 2))
         self.tilt_rate[:, 0], self.tilt_rate[:, 1] = rate
