@@ -6,12 +6,16 @@ steps all B cases per frame with array operations.  The result equals B separate
 :meth:`step` calls to rounding (``tests/test_batch.py`` checks 1e-12 on whole loop runs).
 
 Layout (speed): inside the batch every quantity is feature-major, one contiguous row of B
-values per quantity, and a frame writes into buffers allocated once (numpy's per-call cost
-and fresh large arrays, not arithmetic, dominate at B ~ 1000).  One register array ``xu``
-(n + 12, B) holds the filter states and everything a frame computes before the filter
-product: rows ``[0, n)`` the states, then ``f_s`` (3), ``w_s`` (3), ``a_I`` (3) and
-``beta_dot`` (3) (see :data:`_REG`).  The stacked filter matrix of each case is rewritten
-over these rows, keeping only the outputs the pose needs (:data:`_OUTPUTS`).
+values, and a frame writes into buffers allocated once with ``out=`` (at B ~ 1000 the
+passes over memory, numpy's per-call cost and the page faults of fresh large temporaries
+cost more than the arithmetic).  One register array ``xu`` (n + 12, B) holds the filter
+states and what a frame computes before the filter product: rows ``[0, n)`` the states
+(relabelled, see :func:`_widest_first`), then ``f_s``, ``w_s``, ``a_I``, ``beta_dot`` (3
+rows each, :data:`_REG`).  Each case's stacked filter matrix is rewritten over these rows,
+keeping only the outputs the pose needs (:data:`_OUTPUTS`).  Every operation is the scalar
+code's, in its order, except the sums of the filter product (column order) and the tilt
+rate, ``clip(d / dt, +-rate_limit)``: the limit itself where the rate limit acts, as the
+scalar code reports it (at the limit the two may differ in the last bit).
 
 Batched types are listed in :data:`BATCHED`; :func:`batch_washouts` returns None for any
 other (the caller then runs those cases one by one).  Shapes at the interface: cues ``f``,
@@ -25,7 +29,7 @@ import numpy as np
 from ..rotation import euler_entries
 from .classical import ClassicalWashout
 
-__all__ = ["ClassicalBatch", "BATCHED", "batch_washouts", "batch_reason"]
+__all__ = ["BATCHED", "ClassicalBatch", "batch_reason", "batch_washouts"]
 
 #: Register rows after the n states: name -> offset of its 3 rows.
 _REG = {"f_s": 0, "w_s": 3, "a_I": 6, "beta_dot": 9}
@@ -35,6 +39,17 @@ _INPUT_REG = (6, 7, 8, 9, 10, 11, 0, 1)
 #: The block outputs a frame uses, in this order: surge, sway, heave positions, yaw angle,
 #: pitch and roll high-pass angles (the pose before the tilt), the two tilt low-passes.
 _OUTPUTS = (0, 3, 6, 9, 11, 13, 15, 16)
+
+
+def _rows(values):
+    """Per-case values, (B,) or (B, k), as contiguous rows over the cases: (B,) or (k, B)."""
+    return np.ascontiguousarray(np.array(values, dtype=float).T)
+
+
+def _bounds(values):
+    """Per-case clip bounds ``(-v, v)``, (B,) each."""
+    v = _rows(values)
+    return -v, v
 
 
 def _register_matrix(block, n_max):
@@ -48,12 +63,16 @@ def _register_matrix(block, n_max):
     return M
 
 
-def _state_order(Ms, n):
-    """A relabelling of the n states (old index per new one), widest matrix rows first:
-    then in every slot of :class:`_SparseProduct` the state rows that take part are a
-    prefix.  The batch keeps its states in this order (a permutation, exact)."""
-    width = np.any(Ms[:, :n] != 0.0, axis=0).sum(1)
-    return np.argsort(-width, kind="stable")
+def _widest_first(Ms, n):
+    """The n states relabelled, widest matrix row first (a permutation: exact), so that in
+    every slot of :class:`_SparseProduct` the state rows taking part are a prefix.
+
+    Returns the old index of each new state (n,) and ``Ms`` (B, rows, cols) relabelled.
+    """
+    order = np.argsort(-np.any(Ms[:, :n] != 0.0, axis=0).sum(1), kind="stable")
+    rows = np.concatenate([order, np.arange(n, Ms.shape[1])])
+    cols = np.concatenate([order, np.arange(n, Ms.shape[2])])
+    return order, Ms[:, rows][:, :, cols]
 
 
 class _SparseProduct:
@@ -93,6 +112,7 @@ class _SparseProduct:
     def __call__(self, xu):
         """xu (cols, B) -> z (rows, B), a view of a buffer the next call overwrites."""
         g = self._g
+        # mode "clip": the indices are valid, and "raise" with out= buffers (3x slower)
         np.take(xu, self.cols, axis=0, out=g, mode="clip")
         g *= self.values
         for start, P in self.slots[1:]:
@@ -118,23 +138,19 @@ class ClassicalBatch:
         B = self.B = len(ws)
         self.dt = ws[0].dt
         n = self.n = max(w.block.n_states for w in ws)
-        Ms = np.array([_register_matrix(w.block, n) for w in ws])
-        self._order = _state_order(Ms, n)
-        rc = np.concatenate([self._order, np.arange(n, Ms.shape[1])])
-        cc = np.concatenate([self._order, np.arange(n, Ms.shape[2])])
-        self._product = _SparseProduct(Ms[:, rc][:, :, cc], B)
-        row = lambda values: np.array(values, dtype=float)   # noqa: E731  (B,) per case
+        self._order, Ms = _widest_first(
+            np.array([_register_matrix(w.block, n) for w in ws]), n)
+        self._product = _SparseProduct(Ms, B)
         lim = np.array([w._lim for w in ws], dtype=float).transpose(1, 2, 0)    # (6, 3, B)
         linear = np.isinf(lim[:, 1])                 # no limit on that axis: |u| <= inf
         self._gain = lim[:, 0].copy()
         self._kl = lim[:, 1].copy()
         self._span = np.where(linear, 1.0, lim[:, 2])
-        self._g = row([w.g for w in ws])
+        self._g = _rows([w.g for w in ws])
         self._tilt_off = np.flatnonzero([not w._tilt_on for w in ws])
-        bounds = lambda v: (-row(v), row(v))        # noqa: E731  clip bounds (B,) each
-        self._sin_max = bounds([w._sin_max for w in ws])
-        self._rate_limit = bounds([w._rate_limit for w in ws])
-        self._dtilt = bounds([w._dtilt for w in ws])
+        self._sin_max = _bounds([w._sin_max for w in ws])
+        self._rate_limit = _bounds([w._rate_limit for w in ws])
+        self._dtilt = _bounds([w._dtilt for w in ws])
         self._xu = np.zeros((n + _N_REG, B))         # the registers (module docstring)
         self._f_s, self._w_s, self._a_I, self._beta_dot = (
             self._xu[n + i:n + i + 3] for i in _REG.values())
@@ -153,10 +169,9 @@ class ClassicalBatch:
         for b, w in enumerate(ws):
             x[b, :w.block.n_states] = w.block.state
         self._xu[:self.n] = x[:, self._order].T
-        rows = lambda values: np.array(values, dtype=float).T.copy()    # noqa: E731
-        self._cue0 = rows([w._f0 + w._w0 for w in ws])                  # (6, B)
-        self._gI_trim = rows([w._gI_trim for w in ws])                  # (3, B)
-        self._tilt = rows([w._tilt for w in ws])                        # (2, B)
+        self._cue0 = _rows([w._f0 + w._w0 for w in ws])                 # (6, B)
+        self._gI_trim = _rows([w._gI_trim for w in ws])                 # (3, B)
+        self._tilt = _rows([w._tilt for w in ws])                       # (2, B)
         self.att = np.array([w._att for w in ws], dtype=float)               # (B, 3)
         self.tilt_rate = np.zeros((self.B, 2))
 
