@@ -164,6 +164,7 @@ class BatchInverse:
         self._history = [np.array([x._history[k] for x in inv], dtype=float)
                          for k in range(len(self._coef))]
         self._bounds = _max_steps(first.platform)
+        self._step_bound = np.repeat(self._bounds, 3)          # (6,): m, m, m, rad, rad, rad
         upper_h, lower = first.platform._a
         order = pivot_order(upper_h, lower, first.platform.neutral_pose)
         self._order = order                     # legs in LAPACK's pivot order at neutral
@@ -184,9 +185,7 @@ class BatchInverse:
                 errors[b] = SingularJacobianError(
                     f"the Jacobian of eq. (9) is singular at the estimate {pose[b].tolist()}")
             failed |= singular
-            step = np.abs(step)
-            bad = (~np.isfinite(new).all(1) | (step[:, :3].max(1) > self._bounds[0])
-                   | (step[:, 3:].max(1) > self._bounds[1])) & ~failed
+            bad = ~(np.abs(step) <= self._step_bound).all(axis=1) & ~failed   # NaN: bad
             for b in np.flatnonzero(bad):
                 errors[b] = ConvergenceError(
                     f"Newton-Raphson diverged: from the estimate {np.round(pose[b], 6).tolist()}"
