@@ -20,136 +20,177 @@ from .limiter import Intervention
 __all__ = ["BatchLimiter", "BatchServo", "BatchInverse"]
 
 
-def _col(values):
-    return np.array(values, dtype=float)[:, None]
+def _per_case(values):
+    """One value per case -> a float if all B are equal (the usual sweep), else (B, 6).
+
+    Both broadcast against (B, 6) to the same numbers; a float is ~5x cheaper than a
+    (B, 1) column, and a (B, 6) array than a column, for numpy."""
+    a = np.array(values, dtype=float)
+    return float(a[0]) if (a == a[0]).all() else np.repeat(a[:, None], 6, axis=1)
+
+
+def _rows(p, r):
+    """A :func:`_per_case` parameter for the rows ``r`` only."""
+    return p if isinstance(p, float) else p[r]
+
+
+def _case_rows(bad):
+    """Cases (sorted indices) with any True in the (B, 6) mask ``bad``."""
+    return np.unique(np.flatnonzero(bad) // 6)
 
 
 class BatchLimiter:
-    """B :class:`Limiter` s; interventions are appended to each case's own list."""
+    """B :class:`Limiter` s; interventions are appended to each case's own list.
+
+    Each frame checks :meth:`Limiter._admissible` on all (B, 6) lengths and computes the
+    limited lengths only for the cases that fail it (a few in a typical frame)."""
 
     def __init__(self, limiters):
         self.cases = list(limiters)
         ls = self.cases
         self.dt = ls[0].dt
-        self.lo, self.hi = _col([x.lo for x in ls]), _col([x.hi for x in ls])
-        self.vmax, self.amax = _col([x.vmax for x in ls]), _col([x.amax for x in ls])
+        self.lo, self.hi = _per_case([x.lo for x in ls]), _per_case([x.hi for x in ls])
+        self.vmax, self.amax = _per_case([x.vmax for x in ls]), _per_case([x.amax for x in ls])
         self.length = np.array([x.length for x in ls], dtype=float)
         self.velocity = np.array([x.velocity for x in ls], dtype=float)
 
-    def _stop_rate(self, room):
-        a, dt = self.amax, self.dt
-        return a * (-1.5 * dt + np.sqrt(2.25 * dt * dt + 2.0 * np.maximum(room, 0.0) / a))
-
     def step(self, req, t):
-        """Requested lengths (B, 6) -> (commanded lengths (B, 6), limited (B,) bool)."""
-        L, v, dt = self.length, self.velocity, self.dt
+        """Requested lengths (B, 6) m -> (commanded lengths (B, 6) m, limited (B,) bool)."""
+        L, dt, lo, hi = self.length, self.dt, self.lo, self.hi
         v_req = (req - L) / dt
-        stop = v_req * v_req * (0.5 / self.amax) + 0.5 * np.abs(v_req) * dt
-        ok = ((np.abs(v_req) <= self.vmax) & (np.abs(v_req - v) <= self.amax * dt)
-              & (req >= self.lo) & (req <= self.hi)
-              & ~((v_req > 0) & (req + stop > self.hi)) & ~((v_req < 0) & (req - stop < self.lo)))
-        limited = ~ok.all(axis=1)
-        if not limited.any():
+        speed = np.abs(v_req)
+        bad = speed > self.vmax
+        bad |= np.abs(v_req - self.velocity) > self.amax * dt
+        # The braking distance from req, signed as v_req: e = req +- stop.  e lies beyond
+        # req towards the end v_req moves to (rounding is monotone), so "req in the stroke
+        # and the stop before the end" of _admissible is min(req, e) >= lo, max(req, e) <= hi.
+        stop = v_req * v_req * (0.5 / self.amax) + 0.5 * speed * dt
+        end = req + np.copysign(stop, v_req, out=stop)
+        bad |= np.minimum(req, end) < lo
+        bad |= np.maximum(req, end) > hi
+        limited = np.zeros(req.shape[0], dtype=bool)
+        if not bad.any():
             self.length, self.velocity = req, v_req
             return req, limited
-        up = np.minimum(np.minimum(v + self.amax * dt, self.vmax), self._stop_rate(self.hi - L))
-        dn = np.maximum(np.maximum(v - self.amax * dt, -self.vmax), -self._stop_rate(L - self.lo))
-        dn = np.minimum(dn, up)
-        v_new = np.clip(v_req, dn, up)
-        L_new = np.clip(L + v_new * dt, self.lo, self.hi)
-        lim = limited[:, None]
-        out = np.where(lim, L_new, req)
-        for b in np.flatnonzero(limited):
-            self._record(b, t, req[b], L_new[b], v[b], v_new[b])
-        self.velocity = np.where(lim, (L_new - L) / dt, v_req)
-        self.length = out
+        r = _case_rows(bad)
+        limited[r] = True
+        L_r, v_r = L[r], self.velocity[r]
+        L_new, v_new = self._limit(r, L_r, v_r, v_req[r])
+        self._record(r, t, req[r], L_new, v_r, v_new)
+        out = req.copy()
+        out[r] = L_new
+        v_req[r] = (L_new - L_r) / dt
+        self.length, self.velocity = out, v_req
         return out, limited
 
-    def _record(self, b, t, req, L_new, v, v_new):
-        """The per-case :meth:`Limiter._record`, into case ``b``'s list."""
-        vmax, amax, dt = float(self.vmax[b, 0]), float(self.amax[b, 0]), self.dt
-        case = self.cases[b]
-        for i in np.flatnonzero(np.abs(L_new - req) > 1e-12):
-            if abs(v_new[i]) >= vmax * (1 - 1e-12):
-                kind = "velocity"
-            elif abs(v_new[i] - v[i]) >= amax * dt * (1 - 1e-9):
-                kind = "acceleration"
-            else:
-                kind = "stroke"
-            case.interventions.append(Intervention(round(float(t), 9), int(i) + 1, kind,
-                                                   float(req[i]), float(L_new[i])))
+    def _limit(self, r, L, v, v_req):
+        """:meth:`Limiter.step`'s limited branch for the cases ``r``: lengths, rates (n, 6)."""
+        a, vmax, dt = _rows(self.amax, r), _rows(self.vmax, r), self.dt
+        lo, hi = _rows(self.lo, r), _rows(self.hi, r)
+        up = np.minimum(np.minimum(v + a * dt, vmax), _stop_rate(a, dt, hi - L))
+        dn = np.maximum(np.maximum(v - a * dt, -vmax), -_stop_rate(a, dt, L - lo))
+        dn = np.minimum(dn, up)                   # stopping before the end wins
+        v_new = np.clip(v_req, dn, up)
+        return np.clip(L + v_new * dt, lo, hi), v_new
+
+    def _record(self, r, t, req, L_new, v, v_new):
+        """The per-case :meth:`Limiter._record` for the cases ``r`` (rows (n, 6))."""
+        vmax, a, dt = _rows(self.vmax, r), _rows(self.amax, r), self.dt
+        rate = np.abs(v_new) >= vmax * (1 - 1e-12)
+        accel = np.abs(v_new - v) >= a * dt * (1 - 1e-9)
+        moved = np.nonzero(np.abs(L_new - req) > 1e-12)
+        t, req, L_new = round(float(t), 9), req.tolist(), L_new.tolist()
+        for j, i in zip(*(x.tolist() for x in moved)):
+            kind = "velocity" if rate[j, i] else "acceleration" if accel[j, i] else "stroke"
+            self.cases[r[j]].interventions.append(
+                Intervention(t, i + 1, kind, req[j][i], L_new[j][i]))
 
     def park(self, mask, lengths):
         self.length[mask] = lengths
         self.velocity[mask] = 0.0
 
 
+def _stop_rate(a, dt, room):
+    """:meth:`Limiter._stop_rate` for the acceleration limit ``a`` (float or array)."""
+    return a * (-1.5 * dt + np.sqrt(2.25 * dt * dt + 2.0 * np.maximum(room, 0.0) / a))
+
+
 class BatchServo:
-    """B :class:`MotionBase` s (parameters and delays may differ: histories are padded)."""
+    """B :class:`MotionBase` s (parameters and delays may differ: histories are padded).
+
+    The state is time-major, X (K, B, 6) = [L; L_dot; the last K - 2 commands] (m, m/s),
+    so that when all cases have one linear map W (2, K) (one servo: the usual sweep) a
+    single BLAS product W @ X (K, 6B) steps them all; else each case has its own W[b]."""
 
     def __init__(self, servos):
         ss = list(servos)
         K = max(s._W.shape[1] for s in ss)
-        self._W = np.zeros((len(ss), 2, K))
-        self._X = np.empty((len(ss), K, 6))
+        W = np.zeros((len(ss), 2, K))
+        X = np.empty((K, len(ss), 6))
         for b, s in enumerate(ss):
             k = s._W.shape[1]
-            self._W[b, :, :2] = s._W[:, :2]
-            self._W[b, :, K - (k - 2):] = s._W[:, 2:]       # commands aligned at the newest
-            self._X[b, :2] = s._X[:2]
-            self._X[b, 2:] = s._X[2]                         # at rest: every command alike
-            self._X[b, K - (k - 2):] = s._X[2:]
+            W[b, :, :2] = s._W[:, :2]
+            W[b, :, K - (k - 2):] = s._W[:, 2:]       # commands aligned at the newest
+            X[:2, b] = s._X[:2]
+            X[2:, b] = s._X[2]                         # at rest: every command alike
+            X[K - (k - 2):, b] = s._X[2:]
+        self._W = W[0] if (W == W[0]).all() else W
+        self._X = X
         p = [s.params for s in ss]
         self.dt = ss[0].dt
-        self._lo = _col([s._lo for s in ss])
-        self._hi = _col([s._hi for s in ss])
-        self._dv = _col([s._dv_max for s in ss])
-        self._vmax = _col([q.velocity_limit for q in p])
-        self._amax = _col([q.acceleration_limit for q in p])
-        self._cushion = _col([q.cushion for q in p])
-        self._has_cushion = self._cushion[:, 0] > 0.0
+        self._lo, self._hi = _per_case([s._lo for s in ss]), _per_case([s._hi for s in ss])
+        self._dv = _per_case([s._dv_max for s in ss])
+        self._vmax = _per_case([q.velocity_limit for q in p])
+        self._amax = _per_case([q.acceleration_limit for q in p])
+        self._cushion = _per_case([q.cushion for q in p])
+        self._cushioned = np.flatnonzero([q.cushion > 0.0 for q in p])
 
     @property
     def length(self):
         """Actual lengths (B, 6), m."""
-        return self._X[:, 0].copy()
+        return self._X[0].copy()
 
     def step(self, command):
-        """Advance every case one frame towards the commanded lengths (B, 6)."""
-        X = self._X
-        X[:, 2:-1] = X[:, 3:]
-        X[:, -1] = command
-        S = np.einsum("bik,bkj->bij", self._W, X)
-        dv = S[:, 1] - X[:, 1]
-        ok = ((np.abs(dv) <= self._dv).all(1) & (np.abs(S[:, 1]) <= self._vmax).all(1)
-              & ~self._has_cushion & (S[:, 0] >= self._lo).all(1) & (S[:, 0] <= self._hi).all(1))
-        if not ok.all():
-            bad = np.flatnonzero(~ok)
-            S[bad] = self._limited(bad, X[bad, :2], S[bad])
-        X[:, :2] = S
+        """Advance every case one frame towards the commanded lengths (B, 6) m."""
+        X, W = self._X, self._W
+        X[2:-1] = X[3:]                                # shift the command history
+        X[-1] = command
+        if W.ndim == 2:                                # one W: (2, K) @ (K, 6B)
+            S = (W @ X.reshape(X.shape[0], -1)).reshape(2, *command.shape)
+        else:                                          # W[b] @ X[:, b] for each case
+            S = np.matmul(W, X.transpose(1, 0, 2)).transpose(1, 0, 2)
+        L_lin, v_lin = S
+        bad = np.abs(v_lin - X[1]) > self._dv          # MotionBase.step's linear-step test
+        bad |= np.abs(v_lin) > self._vmax
+        bad |= L_lin < self._lo
+        bad |= L_lin > self._hi
+        if self._cushioned.size or bad.any():
+            r = np.union1d(_case_rows(bad), self._cushioned)
+            L_lin[r], v_lin[r] = self._limited(r, X[0, r], X[1, r], L_lin[r], v_lin[r])
+        X[:2] = S
 
-    def _limited(self, b, S, S_lin):
-        """:meth:`MotionBase._limited_step` for the cases ``b``."""
-        dv, vmax, dt = self._dv[b], self._vmax[b], self.dt
-        L, v = S[:, 0], S[:, 1]
-        v_new = np.clip(S_lin[:, 1], v - dv, v + dv)
+    def _limited(self, r, L, v, L_lin, v_lin):
+        """:meth:`MotionBase._limited_step` for the cases ``r``, on rows (n, 6): from the
+        lengths L and rates v and the linear step's L_lin, v_lin to the new L, v."""
+        dv, vmax, dt = _rows(self._dv, r), _rows(self._vmax, r), self.dt
+        lo, hi = _rows(self._lo, r), _rows(self._hi, r)
+        v_new = np.clip(v_lin, v - dv, v + dv)
         v_new = np.clip(v_new, -vmax, vmax)
-        if self._has_cushion[b].any():
-            a, c = self._amax[b], self._cushion[b]
-            lo, hi = self._lo[b], self._hi[b]
+        if self._cushioned.size:                       # MotionBase._cushion (c = 0: none)
+            a, c = _rows(self._amax, r), _rows(self._cushion, r)
             room_hi, room_lo = np.maximum(hi - L, 0.0), np.maximum(L - lo, 0.0)
             v_up = np.where(room_hi < c, np.sqrt(2.0 * a * room_hi), np.inf)
             v_dn = np.where(room_lo < c, np.sqrt(2.0 * a * room_lo), np.inf)
             v_new = np.clip(v_new, -v_dn, v_up)
-        limited = v_new != S_lin[:, 1]
-        L_new = np.where(limited, L + 0.5 * (v + v_new) * dt, S_lin[:, 0])
-        hit = (L_new < self._lo[b]) | (L_new > self._hi[b])
-        L_new = np.clip(L_new, self._lo[b], self._hi[b])
-        return np.stack([L_new, np.where(hit, 0.0, v_new)], axis=1)
+        limited = v_new != v_lin
+        L_new = np.where(limited, L + 0.5 * (v + v_new) * dt, L_lin)
+        hit = (L_new < lo) | (L_new > hi)
+        return np.clip(L_new, lo, hi), np.where(hit, 0.0, v_new)
 
     def park(self, mask, lengths):
-        self._X[mask] = lengths[:, None, :] * np.array([1.0, 0.0] + [1.0] * (
-            self._X.shape[1] - 2))[None, :, None]
+        """At rest at ``lengths`` ((n, 6) or (1, 6), m) the cases ``mask`` (B,) bool."""
+        self._X[:, mask] = lengths
+        self._X[1, mask] = 0.0
 
 
 class BatchInverse:
