@@ -23,27 +23,34 @@ __all__ = ["BatchLimiter", "BatchServo", "BatchInverse"]
 def _per_case(values):
     """One value per case -> a float if all B are equal (the usual sweep), else (B, 6).
 
-    Both broadcast against (B, 6) to the same numbers; a float is ~5x cheaper than a
-    (B, 1) column, and a (B, 6) array than a column, for numpy."""
+    Both give the same numbers against (B, 6) arrays, but numpy is ~5x faster with a float
+    than with a (B, 1) column.  The array is in Fortran (leg-major) order, the order of
+    the (B, 6) lengths of :mod:`cueing.platform.batch` (transposed (6, B) results)."""
     a = np.array(values, dtype=float)
-    return float(a[0]) if (a == a[0]).all() else np.repeat(a[:, None], 6, axis=1)
+    return float(a[0]) if (a == a[0]).all() else np.asfortranarray(np.repeat(a[:, None], 6, 1))
 
 
-def _rows(p, r):
-    """A :func:`_per_case` parameter for the rows ``r`` only."""
-    return p if isinstance(p, float) else p[r]
+def _take(p, r, axis):
+    """A :func:`_per_case` parameter (or its transpose) for the cases ``r`` only: a float,
+    or an array that is 1 long on the case ``axis``, stays as is."""
+    return p if isinstance(p, float) or p.shape[axis] == 1 else p.take(r, axis)
 
 
-def _case_rows(bad):
-    """Cases (sorted indices) with any True in the (B, 6) mask ``bad``."""
-    return np.unique(np.flatnonzero(bad) // 6)
+def _cases(bad):
+    """(B,) bool: the cases with any True in the (B, 6) mask ``bad``, fast in either order."""
+    if bad.flags.f_contiguous:                # six contiguous (B,) rows
+        return bad.any(axis=1)
+    out = np.zeros(bad.shape[0], dtype=bool)
+    out[np.flatnonzero(bad) // 6] = True
+    return out
 
 
 class BatchLimiter:
     """B :class:`Limiter` s; interventions are appended to each case's own list.
 
     Each frame checks :meth:`Limiter._admissible` on all (B, 6) lengths and computes the
-    limited lengths only for the cases that fail it (a few in a typical frame)."""
+    limited lengths only for the cases that fail it (a few in a typical frame).  The
+    state keeps the memory order of the requests (see :func:`_per_case`)."""
 
     def __init__(self, limiters):
         self.cases = list(limiters)
@@ -51,8 +58,11 @@ class BatchLimiter:
         self.dt = ls[0].dt
         self.lo, self.hi = _per_case([x.lo for x in ls]), _per_case([x.hi for x in ls])
         self.vmax, self.amax = _per_case([x.vmax for x in ls]), _per_case([x.amax for x in ls])
-        self.length = np.array([x.length for x in ls], dtype=float)
-        self.velocity = np.array([x.velocity for x in ls], dtype=float)
+        self._dv, self._half_a = self.amax * self.dt, 0.5 / self.amax
+        ends = np.broadcast_arrays(*np.atleast_2d(self.hi, -self.lo))
+        self._ends = np.stack(ends)                    # [hi, -lo]: (2, 1, 1) or (2, B, 6)
+        self.length = np.asfortranarray([x.length for x in ls], dtype=float)
+        self.velocity = np.asfortranarray([x.velocity for x in ls], dtype=float)
 
     def step(self, req, t):
         """Requested lengths (B, 6) m -> (commanded lengths (B, 6) m, limited (B,) bool)."""
@@ -60,46 +70,58 @@ class BatchLimiter:
         v_req = (req - L) / dt
         speed = np.abs(v_req)
         bad = speed > self.vmax
-        bad |= np.abs(v_req - self.velocity) > self.amax * dt
-        # The braking distance from req, signed as v_req: e = req +- stop.  e lies beyond
-        # req towards the end v_req moves to (rounding is monotone), so "req in the stroke
-        # and the stop before the end" of _admissible is min(req, e) >= lo, max(req, e) <= hi.
-        stop = v_req * v_req * (0.5 / self.amax) + 0.5 * speed * dt
-        end = req + np.copysign(stop, v_req, out=stop)
-        bad |= np.minimum(req, end) < lo
-        bad |= np.maximum(req, end) > hi
-        limited = np.zeros(req.shape[0], dtype=bool)
+        bad |= np.abs(v_req - self.velocity) > self._dv
+        # _admissible's braking distance v^2 / (2 a) + |v| dt / 2 from req, signed as v_req
+        # term by term (exact: rounding is odd and 0.5 dt exact), gives the end of the
+        # braking; req in the stroke and, moving, no overrun <=> req and end in [lo, hi].
+        end = v_req * speed
+        end *= self._half_a
+        end += v_req * (0.5 * dt)
+        end += req
+        bad |= req < lo
+        bad |= req > hi
+        bad |= end < lo
+        bad |= end > hi
         if not bad.any():
             self.length, self.velocity = req, v_req
-            return req, limited
-        r = _case_rows(bad)
-        limited[r] = True
+            return req, np.zeros(req.shape[0], dtype=bool)
+        limited = _cases(bad)
+        r = np.flatnonzero(limited)
         L_r, v_r = L[r], self.velocity[r]
         L_new, v_new = self._limit(r, L_r, v_r, v_req[r])
         self._record(r, t, req[r], L_new, v_r, v_new)
-        out = req.copy()
+        out = req.copy(order="K")
         out[r] = L_new
         v_req[r] = (L_new - L_r) / dt
         self.length, self.velocity = out, v_req
         return out, limited
 
     def _limit(self, r, L, v, v_req):
-        """:meth:`Limiter.step`'s limited branch for the cases ``r``: lengths, rates (n, 6)."""
-        a, vmax, dt = _rows(self.amax, r), _rows(self.vmax, r), self.dt
-        lo, hi = _rows(self.lo, r), _rows(self.hi, r)
-        up = np.minimum(np.minimum(v + a * dt, vmax), _stop_rate(a, dt, hi - L))
-        dn = np.maximum(np.maximum(v - a * dt, -vmax), -_stop_rate(a, dt, L - lo))
-        dn = np.minimum(dn, up)                   # stopping before the end wins
-        v_new = np.clip(v_req, dn, up)
-        return np.clip(L + v_new * dt, lo, hi), v_new
+        """:meth:`Limiter.step`'s limited branch for the cases ``r``: lengths, rates (n, 6).
+
+        Its two rate bounds as one (2, n, 6) array, the lower one mirrored (x -> -x is
+        exact): up = min(v + a dt, vmax, stop rate to hi), -dn = min(a dt - v, vmax, stop
+        rate to lo).  Each np.clip is its two ufuncs (on a few rows the wrapper costs more)."""
+        a, vmax, dt = _take(self.amax, r, 0), _take(self.vmax, r, 0), self.dt
+        rate = _stop_rate(a, dt, _take(self._ends, r, 1) - _MIRROR * L)   # [hi - L, L - lo]
+        bound = _MIRROR * v
+        bound += a * dt
+        np.minimum(bound, vmax, out=bound)
+        np.minimum(bound, rate, out=bound)
+        up = bound[0]
+        v_new = np.maximum(v_req, np.minimum(-bound[1], up))   # stopping before the end wins
+        np.minimum(v_new, up, out=v_new)
+        L_new = v_new * dt
+        L_new += L
+        np.maximum(L_new, _take(self.lo, r, 0), out=L_new)
+        return np.minimum(L_new, _take(self.hi, r, 0), out=L_new), v_new
 
     def _record(self, r, t, req, L_new, v, v_new):
         """The per-case :meth:`Limiter._record` for the cases ``r`` (rows (n, 6))."""
-        vmax, a, dt = _rows(self.vmax, r), _rows(self.amax, r), self.dt
-        rate = np.abs(v_new) >= vmax * (1 - 1e-12)
-        accel = np.abs(v_new - v) >= a * dt * (1 - 1e-9)
+        rate = np.abs(v_new) >= _take(self.vmax, r, 0) * (1 - 1e-12)
+        accel = np.abs(v_new - v) >= _take(self._dv, r, 0) * (1 - 1e-9)
         moved = np.nonzero(np.abs(L_new - req) > 1e-12)
-        t, req, L_new = round(float(t), 9), req.tolist(), L_new.tolist()
+        t, req, L_new, r = round(float(t), 9), req.tolist(), L_new.tolist(), r.tolist()
         for j, i in zip(*(x.tolist() for x in moved)):
             kind = "velocity" if rate[j, i] else "acceleration" if accel[j, i] else "stroke"
             self.cases[r[j]].interventions.append(
@@ -110,87 +132,111 @@ class BatchLimiter:
         self.velocity[mask] = 0.0
 
 
+_MIRROR = np.array([1.0, -1.0])[:, None, None]        # the upper end, the lower end mirrored
+
+
 def _stop_rate(a, dt, room):
-    """:meth:`Limiter._stop_rate` for the acceleration limit ``a`` (float or array)."""
-    return a * (-1.5 * dt + np.sqrt(2.25 * dt * dt + 2.0 * np.maximum(room, 0.0) / a))
+    """:meth:`Limiter._stop_rate` for the acceleration limit ``a`` (float or array), its
+    operations in place (``room`` is overwritten)."""
+    x = np.maximum(room, 0.0, out=room)
+    x *= 2.0
+    x /= a
+    x += 2.25 * dt * dt
+    np.sqrt(x, out=x)
+    x += -1.5 * dt
+    x *= a
+    return x
+
+
+def _legs(p):
+    """A :func:`_per_case` parameter leg-major: (6, B) C-ordered, or the float."""
+    return p if isinstance(p, float) else p.T
 
 
 class BatchServo:
     """B :class:`MotionBase` s (parameters and delays may differ: histories are padded).
 
-    The state is time-major, X (K, B, 6) = [L; L_dot; the last K - 2 commands] (m, m/s),
-    so that when all cases have one linear map W (2, K) (one servo: the usual sweep) a
-    single BLAS product W @ X (K, 6B) steps them all; else each case has its own W[b]."""
+    The state is leg-major, X (K, 6, B) = [L; L_dot; the last K - 2 commands] (m, m/s), so
+    that when all cases have one linear map W (2, K) (one servo: the usual sweep) a single
+    BLAS product W @ X (K, 6B) steps them all (else each case has its own W[b]), and the
+    (B, 6) lengths in and out are transposed views of contiguous (6, B) rows."""
 
     def __init__(self, servos):
         ss = list(servos)
         K = max(s._W.shape[1] for s in ss)
         W = np.zeros((len(ss), 2, K))
-        X = np.empty((K, len(ss), 6))
+        X = np.empty((K, 6, len(ss)))
         for b, s in enumerate(ss):
             k = s._W.shape[1]
             W[b, :, :2] = s._W[:, :2]
             W[b, :, K - (k - 2):] = s._W[:, 2:]       # commands aligned at the newest
-            X[:2, b] = s._X[:2]
-            X[2:, b] = s._X[2]                         # at rest: every command alike
-            X[K - (k - 2):, b] = s._X[2:]
+            X[:2, :, b] = s._X[:2]
+            X[2:, :, b] = s._X[2]                      # at rest: every command alike
+            X[K - (k - 2):, :, b] = s._X[2:]
         self._W = W[0] if (W == W[0]).all() else W
         self._X = X
         p = [s.params for s in ss]
         self.dt = ss[0].dt
-        self._lo, self._hi = _per_case([s._lo for s in ss]), _per_case([s._hi for s in ss])
-        self._dv = _per_case([s._dv_max for s in ss])
-        self._vmax = _per_case([q.velocity_limit for q in p])
-        self._amax = _per_case([q.acceleration_limit for q in p])
-        self._cushion = _per_case([q.cushion for q in p])
+        self._lo = _legs(_per_case([s._lo for s in ss]))
+        self._hi = _legs(_per_case([s._hi for s in ss]))
+        self._dv = _legs(_per_case([s._dv_max for s in ss]))
+        self._vmax, self._amax, self._cushion = (
+            _legs(_per_case([getattr(q, k) for q in p]))
+            for k in ("velocity_limit", "acceleration_limit", "cushion"))
         self._cushioned = np.flatnonzero([q.cushion > 0.0 for q in p])
 
     @property
     def length(self):
         """Actual lengths (B, 6), m."""
-        return self._X[0].copy()
+        return self._X[0].T.copy(order="K")
 
     def step(self, command):
         """Advance every case one frame towards the commanded lengths (B, 6) m."""
         X, W = self._X, self._W
         X[2:-1] = X[3:]                                # shift the command history
-        X[-1] = command
+        X[-1] = command.T
         if W.ndim == 2:                                # one W: (2, K) @ (K, 6B)
-            S = (W @ X.reshape(X.shape[0], -1)).reshape(2, *command.shape)
-        else:                                          # W[b] @ X[:, b] for each case
-            S = np.matmul(W, X.transpose(1, 0, 2)).transpose(1, 0, 2)
-        L_lin, v_lin = S
+            S = (W @ X.reshape(X.shape[0], -1)).reshape(2, *X.shape[1:])
+        else:                                          # W[b] @ X[:, :, b] for each case
+            S = np.matmul(W, X.transpose(2, 0, 1)).transpose(1, 2, 0)
+        L_lin, v_lin = S                               # (6, B) each
         bad = np.abs(v_lin - X[1]) > self._dv          # MotionBase.step's linear-step test
         bad |= np.abs(v_lin) > self._vmax
         bad |= L_lin < self._lo
         bad |= L_lin > self._hi
         if self._cushioned.size or bad.any():
-            r = np.union1d(_case_rows(bad), self._cushioned)
-            L_lin[r], v_lin[r] = self._limited(r, X[0, r], X[1, r], L_lin[r], v_lin[r])
+            hit = _cases(bad.T)
+            if self._cushioned.size:
+                hit[self._cushioned] = True
+            r = np.flatnonzero(hit)
+            L_lin[:, r], v_lin[:, r] = self._limited(r, X[0][:, r], X[1][:, r], L_lin[:, r],
+                                                     v_lin[:, r])
         X[:2] = S
 
     def _limited(self, r, L, v, L_lin, v_lin):
-        """:meth:`MotionBase._limited_step` for the cases ``r``, on rows (n, 6): from the
+        """:meth:`MotionBase._limited_step` for the cases ``r``, on columns (6, n): from the
         lengths L and rates v and the linear step's L_lin, v_lin to the new L, v."""
-        dv, vmax, dt = _rows(self._dv, r), _rows(self._vmax, r), self.dt
-        lo, hi = _rows(self._lo, r), _rows(self._hi, r)
-        v_new = np.clip(v_lin, v - dv, v + dv)
-        v_new = np.clip(v_new, -vmax, vmax)
+        dv, vmax, dt = _take(self._dv, r, 1), _take(self._vmax, r, 1), self.dt
+        lo, hi = _take(self._lo, r, 1), _take(self._hi, r, 1)
+        v_new = np.maximum(v_lin, v - dv)              # np.clip to v +- dv, then to +-vmax,
+        np.minimum(v_new, v + dv, out=v_new)           # as ufuncs (cheaper on a few cases)
+        np.maximum(v_new, -vmax, out=v_new)
+        np.minimum(v_new, vmax, out=v_new)
         if self._cushioned.size:                       # MotionBase._cushion (c = 0: none)
-            a, c = _rows(self._amax, r), _rows(self._cushion, r)
+            a, c = _take(self._amax, r, 1), _take(self._cushion, r, 1)
             room_hi, room_lo = np.maximum(hi - L, 0.0), np.maximum(L - lo, 0.0)
             v_up = np.where(room_hi < c, np.sqrt(2.0 * a * room_hi), np.inf)
             v_dn = np.where(room_lo < c, np.sqrt(2.0 * a * room_lo), np.inf)
             v_new = np.clip(v_new, -v_dn, v_up)
-        limited = v_new != v_lin
-        L_new = np.where(limited, L + 0.5 * (v + v_new) * dt, L_lin)
-        hit = (L_new < lo) | (L_new > hi)
-        return np.clip(L_new, lo, hi), np.where(hit, 0.0, v_new)
+        # L + 0.5 (v + v_new) dt, the same float as (v + v_new) (0.5 dt): halving is exact
+        L_new = np.where(v_new != v_lin, L + (v + v_new) * (0.5 * dt), L_lin)
+        L_end = np.minimum(np.maximum(L_new, lo), hi)  # the hard end stop
+        return L_end, np.where(L_end != L_new, 0.0, v_new)
 
     def park(self, mask, lengths):
         """At rest at ``lengths`` ((n, 6) or (1, 6), m) the cases ``mask`` (B,) bool."""
-        self._X[:, mask] = lengths
-        self._X[1, mask] = 0.0
+        self._X[:, :, mask] = lengths.T
+        self._X[1][:, mask] = 0.0
 
 
 class BatchInverse:
