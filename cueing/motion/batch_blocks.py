@@ -71,9 +71,10 @@ class BatchLimiter:
         speed = np.abs(v_req)
         bad = speed > self.vmax
         bad |= np.abs(v_req - self.velocity) > self._dv
-        # _admissible's braking distance v^2 / (2 a) + |v| dt / 2 from req, signed as v_req
-        # term by term (exact: rounding is odd and 0.5 dt exact), gives the end of the
-        # braking; req in the stroke and, moving, no overrun <=> req and end in [lo, hi].
+        # The end of the braking from req, req + sign(v_req) stop, with _admissible's stop
+        # v^2 / (2 a) + |v| dt / 2 signed term by term: v |v| / (2 a) + v (dt / 2) are the
+        # same floats (rounding is odd, and halving exact).  end lies on the side v_req
+        # moves to, so "req in the stroke and no overrun" <=> req and end in [lo, hi].
         end = v_req * speed
         end *= self._half_a
         end += v_req * (0.5 * dt)
