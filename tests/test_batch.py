@@ -4,7 +4,6 @@ kinematics; a case failing in a batch is recorded, the others go on."""
 import numpy as np
 import pytest
 
-from cueing.motion import batch as batch_module
 from cueing.motion.batch import BatchLoop, batch_reason
 from cueing.motion.loop import command_pose
 from cueing.platform import Platform
@@ -37,10 +36,7 @@ def _configs(seed=3):
     return out
 
 
-@pytest.mark.parametrize("per_case_solves", [10, 0])
-def test_batch_equals_per_case_runs(monkeypatch, per_case_solves):
-    """Both ways of solving the limited poses (one by one, or as one batch) agree."""
-    monkeypatch.setattr(batch_module, "_PER_CASE_SOLVES", per_case_solves)
+def test_batch_equals_per_case_runs():
     cfgs = _configs()
     alone = []
     for c in cfgs:
@@ -117,19 +113,20 @@ def test_batched_kinematics_match_the_per_pose_functions():
 
 
 def test_converged_batch_equals_the_per_case_command_pose():
-    """converge_batch is the per-case solve and polish, from guesses 1 cm / 0.01 rad off
-    (path-independent to rounding), and it flags lengths no pose reaches."""
+    """converge_batch is the per-case solve and polish, from guesses 1e-8 to 1e-2 off (so
+    cases converge at different iterations; path-independent to rounding), and it flags
+    lengths no pose reaches."""
     plat = Platform.langley()
     rng = np.random.default_rng(4)
     pose = plat.pose_from_excursion(rng.uniform(-1, 1, (30, 6)) * [0.3, 0.3, 0.2, 0.2, 0.2, 0.2])
     L = plat.leg_lengths(pose)
-    guess = pose + rng.normal(0, 0.01, pose.shape)
+    guess = pose + rng.normal(0, 0.01, pose.shape) * np.logspace(-6, 0, pose.shape[0])[:, None]
     L[-1] = plat.neutral_lengths * [1.0, 1.0, 1.0, 1.0, 1.0, 3.0]    # one leg three times long
     got, residual, converged = converge_batch(*plat._a, guess, L, 1e-12, _max_steps(plat))
     assert converged[:-1].all() and not converged[-1] and residual[-1] > 1e-3
     for k in range(pose.shape[0] - 1):
         np.testing.assert_allclose(got[k], command_pose(plat, L[k], guess[k]), rtol=0,
-                                   atol=1e-14)
+                                   atol=2e-15)
         np.testing.assert_allclose(got[k], pose[k], rtol=0, atol=1e-12)
     np.testing.assert_array_equal(got[-1][None], got[-1:])      # finite, left as it ended
 

@@ -26,13 +26,12 @@ from ..platform.inverse import _max_steps
 from ..washout.batch import batch_reason as washout_reason
 from ..washout.batch import batch_washouts
 from .batch_blocks import BatchInverse, BatchLimiter, BatchServo
-from .loop import LoopRecord, command_pose
+from .loop import LoopRecord
 
 __all__ = ["BatchLoop", "batch_reason"]
 
 _REST = np.array([0.0, 0.0, -G])          # the cues a parked case is given (at rest)
 _CHUNK = 64                               # frames of cues made contiguous at a time
-_PER_CASE_SOLVES = 10                     # up to this many limited cases: solved one by one
 _POPULATE = getattr(mmap, "MAP_POPULATE", None)
 
 
@@ -214,17 +213,8 @@ class BatchLoop:
 
     def _command_pose(self, k, idx, L_cmd, pose_cmd):
         """Poses of the limited lengths (cases ``idx``), converged from the last commands
-        and polished: a few cases with the per-case loop's own :func:`command_pose`, more
-        as one batch (:func:`converge_batch`; the two agree to rounding, and below about
-        ten cases the per-case solve is the faster)."""
-        if idx.size <= _PER_CASE_SOLVES:
-            for b in idx.tolist():
-                try:
-                    pose_cmd[b] = command_pose(self.platform, L_cmd[b], self._last_cmd[b])
-                except ConvergenceError as exc:
-                    if self._done[b] > k:
-                        self._fail(b, k, exc)
-            return
+        and polished as one batch (:func:`converge_batch`, equal to the per-case loop's
+        :func:`~cueing.motion.loop.command_pose` to rounding)."""
         L = L_cmd[idx]
         pose, residual, converged = converge_batch(*self.platform._a, self._last_cmd[idx], L,
                                                    1e-12, self._bounds)

@@ -26,6 +26,8 @@ from ..rotation import euler_entries
 
 __all__ = ["leg_lengths_batch", "newton_step_batch", "converge_batch", "pivot_order"]
 
+_FEW = 32                     # up to this many systems, one batched LAPACK solve
+
 
 def _euler_block(pose, derivatives):
     """``M`` (4, 3 or 12, B) of :func:`newton_step_single`, per pose:
@@ -112,10 +114,19 @@ def _solve(J, f):
 
     Elimination over the batch (:func:`_lu_solve`); the few systems with a weak pivot are
     solved with LAPACK's pivoting ``gesv``, one by one, so that a singular one flags only
-    itself.
+    itself.  Up to ``_FEW`` systems (the limited-pose solves of a frame), LAPACK's ``gesv``
+    for all at once is the cheaper (one call against the elimination's fifty).
     """
-    x, weak = _lu_solve(J, f)
-    x = np.ascontiguousarray(x.T)
+    B = f.shape[1]
+    if B <= _FEW:                                   # few systems: one LAPACK call for all
+        try:
+            return np.linalg.solve(J.transpose(2, 0, 1), f.T[:, :, None])[:, :, 0], \
+                np.zeros(B, dtype=bool)
+        except np.linalg.LinAlgError:
+            weak, x = np.ones(B, dtype=bool), np.zeros((B, f.shape[0]))
+    else:
+        x, weak = _lu_solve(J, f)
+        x = np.ascontiguousarray(x.T)
     singular = np.zeros(x.shape[0], dtype=bool)
     for b in np.flatnonzero(weak):
         try:
@@ -152,52 +163,45 @@ def _newton(upper_h, lower, pose, lengths_sq):
 
 
 def converge_batch(upper_h, lower, pose, lengths, tol, bounds, max_iterations=50):
-    """The converged inverse for B poses, case by case the rule of the per-pose
-    :func:`cueing.platform.inverse.solve_pose` (``tol`` given), then one more step.
+    """The pose of each of B length sets (B, 6), m, converged from ``pose`` (B, 6) and then
+    polished: what :func:`cueing.motion.loop.command_pose` gives case by case, to rounding.
 
-    Each case iterates eq. (10) from its ``pose`` (B, 6) until ``|f_i| <= tol min_j L_j``,
-    or, after a step shorter than ``sqrt(tol)``, until ``| |l_i| - L_i | <= tol``; it stops
-    on a singular Jacobian, on a step beyond ``bounds`` = (m, rad) (divergence: the last
-    estimate is kept) and after ``max_iterations``.  A converged case then takes one more
-    Newton step (the polish; for a case stopped by f it is the step computed with that f):
-    its pose is the pose of ``lengths`` to rounding whatever the path to it, so that this
-    batch and the per-case loop agree to rounding.
+    All cases iterate eq. (10) together.  A case has converged when ``|f_i| <= tol min_j L_j``
+    (which bounds ``| |l_i| - L_i |`` below ``tol``); the Newton step computed with that f
+    is its polish, so that its pose is the pose of its lengths to rounding whatever the
+    path to it.  A case stops without converging on a singular Jacobian, on a step beyond
+    ``bounds`` = (m, rad) (divergence: the last estimate is kept) or after
+    ``max_iterations``.
 
     Returns ``(pose (B, 6), residual (B,) m, converged (B,) bool)``; the residual
-    ``max_i | |l_i| - L_i |`` is before the polish.
+    ``max_i | |l_i| - L_i |`` is computed for the cases that did not converge (0 for the
+    others).
     """
     pose = np.array(pose, dtype=float)
+    B = pose.shape[0]
     L2 = lengths * lengths
     bound = tol * lengths.min(axis=1)
-    small, (t_max, a_max) = math.sqrt(tol), bounds
-    used = np.zeros(pose.shape[0], dtype=int)
-    polished = pose.copy()
-    by_f = np.zeros(pose.shape[0], dtype=bool)               # converged by f (polished)
-    active = np.arange(pose.shape[0])
-    while active.size:
-        new, step, singular, f = _newton(upper_h, lower, pose[active], L2[active])
-        s = np.abs(step)
-        done_f = ~singular & (np.abs(f).max(axis=0) <= bound[active])
-        ok = ~singular & np.isfinite(new).all(axis=1)
-        by_f[active[done_f]] = True
-        polished[active[done_f & ok]] = new[done_f & ok]
-        take = ~(singular | done_f | (used[active] == max_iterations))
-        take &= (s[:, :3].max(axis=1) <= t_max) & (s[:, 3:].max(axis=1) <= a_max) \
-            & np.isfinite(step.sum(axis=1))
-        moved = active[take]
-        pose[moved], used[moved] = new[take], used[moved] + 1
-        short = s[take].max(axis=1) < small                   # the next residual ~ step^2
-        if short.any():
-            close = np.abs(leg_lengths_batch(upper_h, lower, pose[moved[short]])
-                           - lengths[moved[short]]).max(axis=1) <= tol
-            take[np.flatnonzero(take)[short][close]] = False
-        active = active[take]
-    residual = np.abs(leg_lengths_batch(upper_h, lower, pose) - lengths).max(axis=1)
-    converged = residual <= tol
-    rest = np.flatnonzero(converged & ~by_f)                  # converged otherwise: polish
-    if rest.size:
-        new, _, singular, _ = _newton(upper_h, lower, pose[rest], L2[rest])
-        keep = ~singular & np.isfinite(new).all(axis=1)
-        polished[rest[keep]] = new[keep]
-    polished[~converged] = pose[~converged]
-    return polished, residual, converged
+    step_bound = np.repeat(np.asarray(bounds, dtype=float), 3)       # m, m, m, rad, rad, rad
+    out = pose.copy()
+    live = np.ones(B, dtype=bool)
+    converged = np.zeros(B, dtype=bool)
+    for _ in range(max_iterations + 1):
+        new, step, singular, f = _newton(upper_h, lower, pose, L2)
+        ok = ~singular & (np.abs(step) <= step_bound).all(axis=1)   # NaN: not ok
+        done = live & (np.abs(f).max(axis=0) <= bound)              # converged at `pose`
+        converged |= done
+        polish = done & ok
+        out[polish] = new[polish]                                   # its last step
+        stopped = live & ~ok                                        # singular or diverging
+        out[stopped] = pose[stopped]
+        live &= ~done & ok
+        if not live.any():
+            break
+        pose[live] = new[live]
+    out[live] = pose[live]                                          # out of iterations
+    residual = np.zeros(B)
+    if not converged.all():
+        bad = ~converged
+        residual[bad] = np.abs(leg_lengths_batch(upper_h, lower, out[bad])
+                               - lengths[bad]).max(axis=1)
+    return out, residual, converged
