@@ -155,3 +155,63 @@ def test_batch_rejects_mixed_structures():
     b = prepare(config_from_dict({"duration": 1.0, "inverse": {"iterations": 2}}))[3]
     with pytest.raises(ValueError, match="iterations"):
         BatchLoop([a, b])
+
+
+def test_a_limited_pose_failing_frames_later_stops_the_case_at_its_own_frame(monkeypatch):
+    """The limited-pose solves end a few frames after their own (batch_poses); a failing
+    one stops its case at its frame, with the interventions after it dropped: the record,
+    the error and the interventions of the case run alone with that solve failing."""
+    from cueing.errors import ConvergenceError
+    from cueing.motion import batch_poses
+    from cueing.motion.loop import Figure6Loop
+
+    cfgs = _configs()
+    X = 4                                               # the case the limiter acts on most
+    _, _, (t, f, w), loop, _ = prepare(cfgs[X])
+    loop.run(t, f, w)
+    t_fail = loop.limiter.interventions[len(loop.limiter.interventions) // 2].t
+    K = int(np.argmin(np.abs(t - t_fail)))
+    real = Figure6Loop._command_pose
+
+    def failing(self, pose_req, lengths_cmd):           # case X alone, its solve at K fails
+        if self is alone_x and self.limiter.interventions[-1].t == t_fail:
+            raise ConvergenceError("forced")
+        return real(self, pose_req, lengths_cmd)
+
+    monkeypatch.setattr(Figure6Loop, "_command_pose", failing)
+    _, _, (t, f, w), alone_x, _ = prepare(cfgs[X])
+    ref = alone_x.run(t, f, w)
+    assert ref.completed == K and isinstance(ref.error, ConvergenceError)
+
+    advance = batch_poses.PendingPoses.advance
+
+    def slow(self, new, step, singular, f):              # the batch: that solve goes on
+        hit = (self.case == X) & (self.frame == K)       # for five frames, then fails
+        if hit.any():
+            f = f.copy()
+            f[:, hit] = 1.0
+            if self.used[hit][0] >= 4:
+                step = step.copy()
+                step[hit] = np.nan
+        return advance(self, new, step, singular, f)
+
+    found = []
+    fail = BatchLoop._fail
+
+    def spy(self, b, k, exc):
+        found.append((b, k, self._k))
+        return fail(self, b, k, exc)
+
+    monkeypatch.setattr(batch_poses.PendingPoses, "advance", slow)
+    monkeypatch.setattr(BatchLoop, "_fail", spy)
+    preps = [prepare(c) for c in cfgs]
+    F = np.stack([p[2][1] for p in preps])
+    W = np.stack([p[2][2] for p in preps])
+    records = BatchLoop([p[3] for p in preps]).run(t, F, W)
+    got = records[X]
+    assert found == [(X, K, found[0][2])] and found[0][2] == K + 5   # found frames later
+    assert got.completed == K and isinstance(got.error, ConvergenceError)
+    np.testing.assert_allclose(got.table, ref.table, rtol=0, atol=1e-12)
+    assert [(x.t, x.actuator, x.kind) for x in preps[X][3].limiter.interventions] == \
+        [(x.t, x.actuator, x.kind) for x in alone_x.limiter.interventions]
+    assert all(r.completed == t.size for i, r in enumerate(records) if i != X)

@@ -9,7 +9,11 @@ on or off for all) and B cue histories of one length, and returns B
 own code (trim, limiter, servo, inverse), so a case whose start fails raises there, as
 alone; a case whose frame fails is recorded (``error``, ``completed``) and parked while
 the others go on.  The kinematics (eq. 3, eq. 10) are the vectorized forms of
-:mod:`cueing.platform.kinematics`.  :func:`batch_reason` says why loops cannot batch.
+:mod:`cueing.platform.kinematics`.  The poses of limited lengths, which the per-case
+loop solves in their own frame, are solved one Newton step per frame inside the next
+frames' inverse step (:mod:`cueing.motion.batch_poses`) and written into the record when
+done; a solve that fails stops its case at its own frame, as alone.
+:func:`batch_reason` says why loops cannot batch.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from ..platform.inverse import _max_steps
 from ..washout.batch import batch_reason as washout_reason
 from ..washout.batch import batch_washouts
 from .batch_blocks import BatchInverse, BatchLimiter, BatchServo
+from .batch_poses import PendingPoses
 from .loop import LoopRecord
 
 __all__ = ["BatchLoop", "batch_reason"]
@@ -109,6 +114,7 @@ class BatchLoop:
         self._exact_sensors = not (self._quantum > 0).any()
         self._L_act = np.array([lp._L_act for lp in lps], dtype=float)
         self._last_cmd = np.array([lp._last_cmd for lp in lps], dtype=float)
+        self._pending = PendingPoses(self.inverse.order, self._bounds)
 
     def run(self, t, F, W):
         """Run all cases over times t (N,) and cues F, W (B, N, 3); returns B LoopRecords.
@@ -128,6 +134,7 @@ class BatchLoop:
         self._signal_start = columns["estimate"].stop if width > columns["estimate"].stop \
             else None
         table = _record_table((n, B, width))           # frame-major: case b is table[:, b]
+        self._table, self._t, self._command = table, t, columns["command"]
         frame_ns = np.zeros(n, dtype=np.int64)
         self._done = np.full(B, n, dtype=int)          # frames completed per case
         self._errors = {}
@@ -135,6 +142,7 @@ class BatchLoop:
         all_finite = finite.all(axis=0)                                # (N,)
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             for k in range(n):
+                self._k = k
                 t0 = time.perf_counter_ns()
                 if k % _CHUNK == 0:                    # cues frame-major, a chunk at a time
                     Fc = np.ascontiguousarray(F[:, k:k + _CHUNK].transpose(1, 0, 2))
@@ -148,21 +156,38 @@ class BatchLoop:
                     f_k, w_k = np.where(dead, _REST, f_k), np.where(dead, 0.0, w_k)
                 self._frame(k, t[k], f_k, w_k, table[k], columns)
                 frame_ns[k] = time.perf_counter_ns() - t0
-        share = frame_ns // max(B, 1)
+            self._finish_poses()
+        return self._records(columns, frame_ns // max(B, 1))
+
+    def _records(self, columns, share):
+        """The B LoopRecords, views of the table; frames from a case's failure on are NaN."""
         recs = []
-        for b in range(B):
+        for b in range(self.B):
             done = int(self._done[b])
-            table[done:, b] = np.nan
-            recs.append(LoopRecord(t.copy(), table[:, b], dict(columns), share.copy(), done,
-                                   self._errors.get(b)))
+            self._table[done:, b] = np.nan
+            recs.append(LoopRecord(self._t.copy(), self._table[:, b], dict(columns),
+                                   share.copy(), done, self._errors.get(b)))
         return recs
 
     def _fail(self, b, k, exc):
-        """Case ``b`` failed in frame ``k``: keep frames before it, park it."""
-        if b in self._errors:
+        """Case ``b`` failed in frame ``k``: keep frames before it, park it.
+
+        ``k`` may be an earlier frame than the current one (a limited-pose solve ends a
+        few frames after its own): the earliest failure stands, and the interventions
+        after frame ``k`` are dropped, as the case alone would have stopped there.
+        """
+        if b in self._errors and self._done[b] <= k:
             return
+        parked = b in self._errors
         self._done[b] = k
         self._errors[b] = exc
+        self._pending.drop(b, k)
+        if k < self._k:
+            cut = round(float(self._t[k]), 9)
+            ivs = self.loops[b].limiter.interventions
+            ivs[:] = [iv for iv in ivs if iv.t <= cut]
+        if parked:
+            return
         mask = np.zeros(self.B, dtype=bool)
         mask[b] = True
         neutral = self.platform.neutral_pose
@@ -183,9 +208,11 @@ class BatchLoop:
         q = self._quantum
         L_meas = L_act if self._exact_sensors else \
             np.where(q > 0, np.round(L_act / np.where(q > 0, q, 1.0)) * q, L_act)
-        pose_est, failed, errors = self.inverse.step(L_meas)
+        pose_est, failed, errors, ride = self.inverse.step(L_meas, self._pending.rows())
         for b, exc in errors.items():
             self._fail(b, k, exc)
+        if ride is not None:
+            self._advance_poses(k, ride)
         est = pose_est - neutral
         pose = self.washout.step(f, w, est[:, 3:6] if self.feedback else None)
         pose_req = neutral + pose
@@ -197,8 +224,10 @@ class BatchLoop:
             L_req[b] = self.platform.neutral_lengths
         L_cmd, limited = self.limiter.step(L_req, t)
         pose_cmd = pose_req.copy()
-        if limited.any():
-            self._command_pose(k, np.flatnonzero(limited), L_cmd, pose_cmd)
+        if limited.any():                  # solved over the next frames (batch_poses)
+            idx = np.flatnonzero(limited)
+            self._pending.add(idx, k, L_cmd[idx], self._last_cmd[idx])
+            pose_cmd[idx] = self._last_cmd[idx]       # until then: the solve's iterate
         self._last_cmd = pose_cmd
         if self.servo is None:
             self._L_act = L_cmd
@@ -211,17 +240,42 @@ class BatchLoop:
         if self._signal_start is not None:
             row[:, self._signal_start:] = self.washout.frame_signals()
 
-    def _command_pose(self, k, idx, L_cmd, pose_cmd):
-        """Poses of the limited lengths (cases ``idx``), converged from the last commands
-        and polished as one batch (:func:`converge_batch`, equal to the per-case loop's
-        :func:`~cueing.motion.loop.command_pose` to rounding)."""
-        L = L_cmd[idx]
-        pose, residual, converged = converge_batch(*self.platform._a, self._last_cmd[idx], L,
-                                                   1e-12, self._bounds)
-        pose_cmd[idx] = pose
+    def _advance_poses(self, k, ride):
+        """Take this frame's Newton step of the limited-pose solves: write the finished
+        poses into the record, fail the cases whose solve failed, and give the solves of
+        the last frame's commands (the next guesses) their new iterates."""
+        done, failed = self._pending.advance(*ride)
+        self._write_poses(*done)
+        if failed[0].size:
+            self._fail_poses(*failed)
+        cases, x = self._pending.latest(k - 1)
+        self._last_cmd[cases] = x
+        last = done[1] == k - 1
+        self._last_cmd[done[0][last]] = done[2][last]
+
+    def _write_poses(self, cases, frames, poses):
+        """The command column (excursions) of the finished solves."""
+        keep = self._done[cases] > frames
+        self._table[frames[keep], cases[keep], self._command] = \
+            poses[keep] - self.platform.neutral_pose
+
+    def _fail_poses(self, cases, frames, poses, L):
+        """Fail the cases whose limited-pose solve failed, at the solve's frame."""
+        residual = np.abs(leg_lengths_batch(*self.platform._a, poses) - L).max(axis=1)
+        for j in range(cases.size):
+            self._fail(int(cases[j]), int(frames[j]), ConvergenceError(
+                f"the pose of the limited lengths {np.round(L[j], 6).tolist()} did not "
+                f"converge (residual {float(residual[j]):.3g} m)"))
+
+    def _finish_poses(self):
+        """After the last frame: converge the solves still in progress (:func:`converge_batch`)."""
+        if not len(self._pending):
+            return
+        cases, frames, L, x = self._pending.take_all()
+        pose, residual, converged = converge_batch(*self.platform._a, x, L, 1e-12,
+                                                   self._bounds)
+        self._write_poses(cases[converged], frames[converged], pose[converged])
         for j in np.flatnonzero(~converged):
-            b = int(idx[j])
-            if self._done[b] > k:
-                self._fail(b, k, ConvergenceError(
-                    f"the pose of the limited lengths {np.round(L[j], 6).tolist()} did not "
-                    f"converge (residual {float(residual[j]):.3g} m)"))
+            self._fail(int(cases[j]), int(frames[j]), ConvergenceError(
+                f"the pose of the limited lengths {np.round(L[j], 6).tolist()} did not "
+                f"converge (residual {float(residual[j]):.3g} m)"))

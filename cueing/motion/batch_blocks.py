@@ -255,20 +255,35 @@ class BatchInverse:
         self._step_bound = np.repeat(self._bounds, 3)          # (6,): m, m, m, rad, rad, rad
         upper_h, lower = first.platform._a
         order = pivot_order(upper_h, lower, first.platform.neutral_pose)
-        self._order = order                     # legs in LAPACK's pivot order at neutral
+        self.order = order                      # legs in LAPACK's pivot order at neutral
         self._geom = (upper_h[order], lower[order])
 
-    def step(self, L):
-        """Measured lengths (B, 6) -> (estimates (B, 6), failed (B,) bool, errors {b: exc})."""
+    def step(self, L, extra=None):
+        """Measured lengths (B, 6) -> (estimates (B, 6), failed (B,) bool, errors {b: exc},
+        the step of ``extra``).
+
+        ``extra`` = (poses (P, 6), squared lengths (P, 6) in the leg order ``self.order``):
+        P more systems of eq. (10) that ride along in the first iteration's batched step
+        (the limited-pose solves, :mod:`cueing.motion.batch_poses`); their
+        ``(new, step, singular, f)`` is the fourth item (None without ``extra``).
+        """
         h, c = self._history, self._coef
         pose = h[0] if len(c) == 1 else sum(ck * hk for ck, hk in zip(c, h))
-        failed = np.zeros(L.shape[0], dtype=bool)
-        errors = {}
+        B = L.shape[0]
+        failed = np.zeros(B, dtype=bool)
+        errors, ride = {}, None
         upper_h, lower = self._geom
-        L2 = L[:, self._order]
+        L2 = L[:, self.order]
         L2 *= L2
-        for _ in range(self.iterations):
-            new, step, singular = newton_step_batch(upper_h, lower, pose, L2)
+        for it in range(self.iterations):
+            if it == 0 and extra is not None:
+                new, step, singular, f = newton_step_batch(
+                    upper_h, lower, np.concatenate((pose, extra[0])),
+                    np.concatenate((L2, extra[1])), residual=True)
+                ride = (new[B:], step[B:], singular[B:], f[:, B:])
+                new, step, singular = new[:B], step[:B], singular[:B]
+            else:
+                new, step, singular = newton_step_batch(upper_h, lower, pose, L2)
             for b in np.flatnonzero(singular & ~failed):
                 errors[b] = SingularJacobianError(
                     f"the Jacobian of eq. (9) is singular at the estimate {pose[b].tolist()}")
@@ -283,7 +298,7 @@ class BatchInverse:
             pose = np.where(failed[:, None], pose, new) if failed.any() else new
         self._history.insert(0, pose)
         self._history.pop()
-        return pose, failed, errors
+        return pose, failed, errors, ride
 
     def park(self, mask, pose):
         for h in self._history:

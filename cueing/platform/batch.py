@@ -136,16 +136,17 @@ def _solve(J, f):
     return x, singular
 
 
-def newton_step_batch(upper_h, lower, pose, lengths_sq):
+def newton_step_batch(upper_h, lower, pose, lengths_sq, residual=False):
     """Eq. (10) for B poses: ``(new_pose, step, singular)``, each over the B cases.
 
     ``new_pose = pose - step`` (B, 6), ``step = J^-1 f`` with f of eq. (6) and J of eq. (9)
     (the angular columns as ``2 l_i . dA_i/dangle``, see
     :func:`~cueing.platform.kinematics.newton_step_single`); ``singular`` (B,) flags an
-    exactly singular Jacobian.
+    exactly singular Jacobian.  With ``residual``, f of eq. (6) at ``pose`` (6, B), m^2, is
+    returned as a fourth item.
     """
-    new, step, singular, _ = _newton(upper_h, lower, pose, lengths_sq)
-    return new, step, singular
+    new, step, singular, f = _newton(upper_h, lower, pose, lengths_sq)
+    return (new, step, singular, f) if residual else (new, step, singular)
 
 
 def _newton(upper_h, lower, pose, lengths_sq):
