@@ -215,3 +215,31 @@ def test_a_limited_pose_failing_frames_later_stops_the_case_at_its_own_frame(mon
     assert [(x.t, x.actuator, x.kind) for x in preps[X][3].limiter.interventions] == \
         [(x.t, x.actuator, x.kind) for x in alone_x.limiter.interventions]
     assert all(r.completed == t.size for i, r in enumerate(records) if i != X)
+
+
+@pytest.mark.campaign
+def test_campaign_batch_equals_per_case_at_bench_scale():
+    """``cueing bench sweep``'s population (its own parameters and flights): 200 cases of
+    the 60 s, 60 Hz flight as one batch equal each case run alone to 1e-12, with the same
+    interventions (thousands of limited frames, so the limited-pose solves are exercised).
+    About a minute; ``-m campaign``."""
+    from cueing.experiments.bench_loop import _flight
+    from cueing.experiments.bench_sweep import _case_configs
+    from cueing.runs.build import build_loop, build_platform
+
+    cfgs = _case_configs(200, 1.0 / 60.0, 0)
+    plat = build_platform(cfgs[0])
+    cues = [_flight(1.0 / 60.0, 1.0, 1 + i) for i in range(len(cfgs))]
+    t = cues[0][0]
+    loops = [build_loop(c, plat) for c in cfgs]
+    records = BatchLoop(loops).run(t, np.stack([c[1] for c in cues]),
+                                   np.stack([c[2] for c in cues]))
+    limited = 0
+    for c, (_, f, w), lp, brec in zip(cfgs, cues, loops, records):
+        alone = build_loop(c, plat)
+        rec = alone.run(t, f, w)
+        np.testing.assert_allclose(brec.table, rec.table, rtol=0, atol=1e-12)
+        assert [(x.t, x.actuator, x.kind) for x in lp.limiter.interventions] == \
+            [(x.t, x.actuator, x.kind) for x in alone.limiter.interventions]
+        limited += len(alone.limiter.interventions)
+    assert limited > 1000
