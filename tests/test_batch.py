@@ -243,3 +243,119 @@ def test_campaign_batch_equals_per_case_at_bench_scale():
             [(x.t, x.actuator, x.kind) for x in alone.limiter.interventions]
         limited += len(alone.limiter.interventions)
     assert limited > 1000
+
+
+def _stroke_chasing_commands(plat, B, n, dt, rng):
+    """Commanded lengths (n, B, 6) that sweep past both ends of the stroke: in the even
+    cases every leg, fast (the rate and acceleration limits act); in the odd cases one leg,
+    slowly and just past the ends, the others still (only the braking test before an end
+    acts, a frame or two per end)."""
+    lo, hi = plat.length_limits
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    t = np.arange(n)[:, None, None] * dt
+    f = rng.uniform(0.2, 1.2, (1, B, 6))
+    amplitude = np.full((1, B, 6), 1.15 * half)
+    f[:, 1::2] = rng.uniform(0.05, 0.15, (1, B // 2, 6))
+    amplitude[:, 1::2] = 0.0
+    amplitude[0, 1::2, 0] = 1.02 * half
+    phase = rng.uniform(0, 2 * np.pi, (1, B, 6))
+    return mid + amplitude * np.sin(2 * np.pi * f * t + phase)
+
+
+@pytest.mark.parametrize("shared", [True, False])
+def test_batched_limiter_equals_the_per_case_limiters(shared):
+    """BatchLimiter against B Limiters fed the same requests, frame by frame: the same
+    lengths (to rounding) and limited flags, the same interventions (parameters shared by
+    every case, or different per case)."""
+    from cueing.motion.batch_blocks import BatchLimiter
+    from cueing.motion.limiter import Limiter
+
+    plat, dt, B = Platform.langley(), 1.0 / 60.0, 24
+    rng = np.random.default_rng(11)
+    params = [(0.64, 8.2, 0.0)] * B if shared else \
+        [(rng.uniform(0.3, 0.8), rng.uniform(4.0, 10.0), rng.uniform(0.0, 0.05)) for _ in range(B)]
+    cases = [Limiter(plat, dt, *p) for p in params]
+    alone = [Limiter(plat, dt, *p) for p in params]
+    batch = BatchLimiter(cases)
+    req = _stroke_chasing_commands(plat, B, 1200, dt, rng)
+    for k in range(req.shape[0]):
+        out, limited = batch.step(req[k], k * dt)
+        ref = np.array([lim.step(req[k, b], k * dt) for b, lim in enumerate(alone)])
+        np.testing.assert_allclose(out, ref, rtol=0, atol=1e-14)
+        assert limited.tolist() == [lim.limited for lim in alone]
+    kinds = set()
+    for c, a in zip(cases, alone):
+        assert [(x.t, x.actuator, x.kind) for x in c.interventions] == \
+            [(x.t, x.actuator, x.kind) for x in a.interventions]
+        kinds |= {x.kind for x in a.interventions}
+    assert kinds == {"velocity", "acceleration", "stroke"}
+
+
+@pytest.mark.parametrize("shared", [True, False])
+def test_batched_servo_equals_the_per_case_servos(shared):
+    """BatchServo against B MotionBases (cushions, delays and bandwidths shared or
+    different), driven past the ends of the stroke, with a case parked half way."""
+    from cueing.motion.batch_blocks import BatchServo
+    from cueing.motion.servo import MotionBase, ServoParams
+
+    plat, dt, B = Platform.langley(), 1.0 / 60.0, 8
+    rng = np.random.default_rng(12)
+    if shared:
+        params = [ServoParams(cushion=0.05)] * B
+    else:
+        params = [ServoParams(natural_frequency=2 * np.pi * rng.uniform(2, 10),
+                              delay=rng.uniform(0.0, 0.05), cushion=[0.0, 0.05][b % 2])
+                  for b in range(B)]
+    cases = [MotionBase(plat, dt, p) for p in params]
+    alone = [MotionBase(plat, dt, p) for p in params]
+    batch = BatchServo(cases)
+    cmd = _stroke_chasing_commands(plat, B, 400, dt, rng)
+    L0 = plat.neutral_lengths
+    for k in range(cmd.shape[0]):
+        if k == 200:
+            mask = np.zeros(B, dtype=bool)
+            mask[3] = True
+            batch.park(mask, L0[None])
+            alone[3].reset(L0)
+        batch.step(cmd[k])
+        ref = np.array([s.step(cmd[k, b]) for b, s in enumerate(alone)])
+        np.testing.assert_allclose(batch.length, ref, rtol=0, atol=1e-14)
+    lo, hi = plat.length_limits
+    assert batch.length.min() >= lo and batch.length.max() <= hi
+
+
+def test_pending_pose_solves_equal_the_per_case_command_pose():
+    """PendingPoses stepped by the batched Newton step, solves added over several frames:
+    each finished pose is the per-case command_pose to rounding, reported with its case and
+    frame; lengths no pose has fail, with their last iterate."""
+    from cueing.motion.batch_poses import PendingPoses
+
+    plat = Platform.langley()
+    rng = np.random.default_rng(13)
+    upper_h, lower = plat._a
+    order = pivot_order(upper_h, lower, plat.neutral_pose)
+    geom = (upper_h[order], lower[order])
+    pending = PendingPoses(order, _max_steps(plat))
+    pose = plat.pose_from_excursion(rng.uniform(-1, 1, (9, 6)) * [0.2, 0.2, 0.15, 0.1, 0.1, 0.1])
+    L = plat.leg_lengths(pose)
+    L[8, 0] *= 2.0                                           # no pose has these
+    guess = pose + rng.normal(0, 0.01, pose.shape)
+    guess[2] = pose[2] + 5e-14          # converged at the start: only the polish corrects it
+    finished, failed = {}, []
+    for frame in range(40):
+        if frame < 3:                                        # three solves a frame
+            idx = np.arange(3 * frame, 3 * frame + 3)
+            pending.add(idx, frame, L[idx], guess[idx])
+        rows = pending.rows()
+        if rows is None:
+            break
+        new, step, singular, f = newton_step_batch(*geom, *rows, residual=True)
+        done, bad = pending.advance(new, step, singular, f)
+        for b, k, p in zip(*done):
+            finished[int(b)] = (int(k), p)
+        failed += [(int(b), int(k)) for b in bad[0] for k in bad[1]]
+    assert len(pending) == 0 and failed == [(8, 2)]
+    for b in range(8):
+        k, p = finished[b]
+        assert k == b // 3
+        np.testing.assert_allclose(p, command_pose(plat, L[b], guess[b]), rtol=0, atol=2e-15)

@@ -200,6 +200,31 @@ METRICS = (
     M("met-06", _MET, "margin_t = np.minimum(L - lo, hi - L)", "margin_t = np.minimum(L - lo, hi - L + 0.01)",
       "workspace margin 1 cm optimistic at the top"),
 )
+
+_PB = "cueing/platform/batch.py"
+_MB = "cueing/motion/batch.py"
+_BB = "cueing/motion/batch_blocks.py"
+_BP = "cueing/motion/batch_poses.py"
+
+BATCH = (
+    M("batch-01", _PB, "out[polish] = new[polish]", "out[polish] = pose[polish]",
+      "batched converged pose left unpolished"),
+    M("batch-02", _LOOP, "return polished if np.isfinite(polished).all() else pose",
+      "return pose", "per-case command pose left unpolished"),
+    M("batch-03", _MB, "ivs[:] = [iv for iv in ivs if iv.t <= cut]", "ivs[:] = ivs",
+      "a late-found failure keeps the interventions after its frame"),
+    M("batch-04", _BB, "self._geom = (upper_h[order], lower[order])",
+      "self._geom = (upper_h, lower)", "inverse geometry not in the lengths' leg order"),
+    M("batch-05", _BP, "pose = np.where((done & ok)[:, None], new, self.x)",
+      "pose = self.x.copy()", "limited-pose solves ride along unpolished"),
+    M("batch-06", _MB, "self._table[frames[keep], cases[keep], self._command]",
+      "self._table[frames[keep] - 1, cases[keep], self._command]",
+      "a finished pose written into the frame before its own"),
+    M("batch-07", _BB, "        bad |= end > hi\n", "",
+      "batched limiter misses an overrun of the upper end"),
+    M("batch-08", _BP, "go_on = ~done & ok & (self.used < self.max_iterations)",
+      "go_on = ~done & ok & (self.used < 1)", "limited-pose solves give up after one step"),
+)
 del M
 
 TARGETS = {
@@ -213,4 +238,5 @@ TARGETS = {
     "loop": Target(("tests/test_loop.py", "tests/test_simulation.py",
                     "tests/test_washout_feedback.py"), LOOP),
     "metrics": Target(("tests/test_metrics.py",), METRICS),
+    "batch": Target(("tests/test_batch.py",), BATCH),
 }

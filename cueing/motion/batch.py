@@ -24,14 +24,13 @@ import time
 import numpy as np
 
 from ..constants import G
-from ..errors import ConvergenceError
 from ..platform.batch import converge_batch, leg_lengths_batch
 from ..platform.inverse import _max_steps
 from ..washout.batch import batch_reason as washout_reason
 from ..washout.batch import batch_washouts
 from .batch_blocks import BatchInverse, BatchLimiter, BatchServo
 from .batch_poses import PendingPoses
-from .loop import LoopRecord
+from .loop import LoopRecord, limited_pose_error
 
 __all__ = ["BatchLoop", "batch_reason"]
 
@@ -46,8 +45,9 @@ def _record_table(shape):
     It is large (about 1 GB for 1000 cases of 3600 frames), and every byte of it is
     written.  Where Linux offers ``MAP_POPULATE`` the table is mapped with its pages
     faulted in by one call instead of page by page as the frames first touch them: on the
-    reference machine (a virtual machine) the lazy faults cost 75-870 us per frame of
-    1000 cases, the populated map 70-100 us (``docs/sweeps.md``).  Elsewhere np.empty.
+    reference machine (a virtual machine, where fresh memory is dear) that measured 0.3-0.4
+    us per case-frame faster in interleaved ``cueing bench sweep`` runs (``docs/sweeps.md``).
+    Elsewhere, and for small tables, np.empty.
     """
     nbytes = int(np.prod(shape)) * 8
     if _POPULATE is None or nbytes < (16 << 20):
@@ -135,6 +135,7 @@ class BatchLoop:
             else None
         table = _record_table((n, B, width))           # frame-major: case b is table[:, b]
         self._table, self._t, self._command = table, t, columns["command"]
+        self._k = 0                                    # the frame being stepped
         frame_ns = np.zeros(n, dtype=np.int64)
         self._done = np.full(B, n, dtype=int)          # frames completed per case
         self._errors = {}
@@ -263,9 +264,7 @@ class BatchLoop:
         """Fail the cases whose limited-pose solve failed, at the solve's frame."""
         residual = np.abs(leg_lengths_batch(*self.platform._a, poses) - L).max(axis=1)
         for j in range(cases.size):
-            self._fail(int(cases[j]), int(frames[j]), ConvergenceError(
-                f"the pose of the limited lengths {np.round(L[j], 6).tolist()} did not "
-                f"converge (residual {float(residual[j]):.3g} m)"))
+            self._fail(int(cases[j]), int(frames[j]), limited_pose_error(L[j], residual[j]))
 
     def _finish_poses(self):
         """After the last frame: converge the solves still in progress (:func:`converge_batch`)."""
@@ -276,6 +275,4 @@ class BatchLoop:
                                                    self._bounds)
         self._write_poses(cases[converged], frames[converged], pose[converged])
         for j in np.flatnonzero(~converged):
-            self._fail(int(cases[j]), int(frames[j]), ConvergenceError(
-                f"the pose of the limited lengths {np.round(L[j], 6).tolist()} did not "
-                f"converge (residual {float(residual[j]):.3g} m)"))
+            self._fail(int(cases[j]), int(frames[j]), limited_pose_error(L[j], residual[j]))

@@ -27,7 +27,7 @@ from ..validation import check_array
 from .limiter import Limiter
 from .servo import MotionBase, Potentiometers
 
-__all__ = ["Figure6Loop", "LoopRecord", "LOOP_COLUMNS", "command_pose"]
+__all__ = ["Figure6Loop", "LoopRecord", "LOOP_COLUMNS", "command_pose", "limited_pose_error"]
 
 
 #: The loop's own per-frame blocks, in table order, each (N, 6): the washout's request
@@ -98,6 +98,12 @@ def _check_histories(t, f, w):
     return t, f, w
 
 
+def limited_pose_error(lengths, residual):
+    """The :class:`ConvergenceError` of a limited-lengths pose that did not converge."""
+    return ConvergenceError(f"the pose of the limited lengths {np.round(lengths, 6).tolist()} "
+                            f"did not converge (residual {float(residual):.3g} m)")
+
+
 def command_pose(platform, lengths, guess):
     """The pose (6,) of the limited lengths (6,), m, warm-started from ``guess`` (6,), the
     last command (one frame away, so close).
@@ -109,9 +115,7 @@ def command_pose(platform, lengths, guess):
     """
     pose, report = solve_pose(platform, lengths, guess=guess, tol=1e-12, check_stroke=False)
     if not report.converged:
-        raise ConvergenceError(
-            f"the pose of the limited lengths {np.round(lengths, 6).tolist()} did not "
-            f"converge (residual {float(report.residual):.3g} m)")
+        raise limited_pose_error(lengths, report.residual)
     try:
         polished = kin.newton_step_single(*platform._a, pose, lengths * lengths)[0]
     except np.linalg.LinAlgError:
