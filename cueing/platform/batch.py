@@ -114,8 +114,9 @@ def _solve(J, f):
 
     Elimination over the batch (:func:`_lu_solve`); the few systems with a weak pivot are
     solved with LAPACK's pivoting ``gesv``, one by one, so that a singular one flags only
-    itself.  Up to ``_FEW`` systems (the limited-pose solves of a frame), LAPACK's ``gesv``
-    for all at once is the cheaper (one call against the elimination's fifty).
+    itself.  Up to ``_FEW`` systems (a few limited-pose solves, :func:`converge_batch`),
+    LAPACK's ``gesv`` for all at once is the cheaper (one call against the elimination's
+    fifty).
     """
     B = f.shape[1]
     if B <= _FEW:                                   # few systems: one LAPACK call for all
