@@ -17,7 +17,6 @@ pivots do, which is what :func:`pivot_order` is for.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 from scipy.linalg.lapack import dgetrf
