@@ -40,7 +40,7 @@ def test_servo_error_series_matches_the_servo_model(langley):
     are the closed forms of the module docstring."""
     servo = ServoParams.for_platform(langley)
     c1, c2, c3 = servo_error_coefficients(servo)
-    wn = getattr(servo, "omega", None) or servo.natural_frequency       # rad/s
+    wn = 2 * math.pi * servo.natural_frequency_hz                       # rad/s
     z, tau = servo.damping, servo.delay
     assert (c1, c2) == pytest.approx((-tau, tau ** 2 / 2 - 1 / wn ** 2), rel=1e-12)
     assert c3 == pytest.approx(-tau ** 3 / 6 + tau / wn ** 2 + 2 * z / wn ** 3, rel=1e-12)
@@ -131,13 +131,20 @@ def test_preview_on_the_run_path_changes_the_run(tmp_path):
     assert np.abs(a["cmd_x"] - b["cmd_x"]).max() > 1e-3
 
 
-def test_default_servo_dynamics_are_those_of_servo_params():
-    from cueing.washout.mpc_servo import DefaultServo
+def test_an_mpc_built_without_a_servo_respects_the_default_servo_params(langley):
+    """The one servo description: without ``set_servo`` the QP's rows are those of
+    ``ServoParams()``, and handing it ``ServoParams()`` changes nothing."""
+    from cueing.washout.mpc_servo import ServoRows
 
-    d, s = DefaultServo(), ServoParams()
-    wn = getattr(s, "omega", None) or s.natural_frequency               # rad/s
-    assert (d.natural_frequency, d.damping, d.delay, d.feedforward) == \
-        pytest.approx((wn, s.damping, s.delay, s.feedforward), rel=1e-15)
+    mpc = MPCWashout(DT, platform=langley)
+    rows, qp = mpc.problem.servo_rows, mpc.problem
+    want = ServoRows(qp.grid, ServoParams(), qp.params.servo_spec_fraction, rows.n)
+    np.testing.assert_array_equal(rows.M, want.M)
+    assert rows.coef == servo_error_coefficients(ServoParams())
+    mpc.set_servo(ServoParams())
+    np.testing.assert_array_equal(mpc.problem.servo_rows.M, want.M)
+    mpc.set_servo(ServoParams(natural_frequency_hz=4.0))
+    assert np.abs(mpc.problem.servo_rows.M - want.M).max() > 1e-6
 
 
 def test_a_live_session_refuses_preview():

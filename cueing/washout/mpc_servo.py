@@ -21,24 +21,13 @@ as an exact-penalty soft constraint (:mod:`cueing.washout.mpc_solver`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import SERVO_DAMPING, SERVO_DELAY, SERVO_NATURAL_FREQUENCY_HZ, SERVO_SPEC
+from ..constants import SERVO_SPEC
+from ..platform.actuators import ServoParams
 
-__all__ = ["DefaultServo", "servo_error_coefficients", "servo_spec", "ServoRows"]
-
-
-@dataclass(frozen=True)
-class DefaultServo:
-    """The dynamics of the default servo (``ServoParams()``: 8 Hz, 0.7, 5 ms, feed-forward),
-    for a washout built without one (the washout layer does not import the motion layer)."""
-
-    natural_frequency: float = 2 * math.pi * SERVO_NATURAL_FREQUENCY_HZ
-    damping: float = SERVO_DAMPING
-    delay: float = SERVO_DELAY
-    feedforward: bool = True
+__all__ = ["servo_error_coefficients", "servo_spec", "ServoRows"]
 
 
 def _series(num, den, order):
@@ -51,21 +40,14 @@ def _series(num, den, order):
     return out
 
 
-def _omega(servo) -> float:
-    """The natural frequency in rad/s: ``omega`` where the servo states it in Hz
-    (``natural_frequency_hz``), else ``natural_frequency`` (rad/s)."""
-    omega = getattr(servo, "omega", None)
-    return float(omega if omega is not None else servo.natural_frequency)
-
-
-def servo_error_coefficients(servo) -> tuple[float, float, float]:
+def servo_error_coefficients(servo: ServoParams) -> tuple[float, float, float]:
     """``(c1, c2, c3)`` (s, s^2, s^3) of the tracking error ``e ~ c1 v + c2 a + c3 j``.
 
-    ``servo`` is a :class:`cueing.motion.ServoParams` (``natural_frequency`` rad/s or
-    ``omega``, ``damping``, ``delay`` s, ``feedforward``); the series of
+    ``servo`` is the one servo description, :class:`cueing.platform.actuators.ServoParams`
+    (``omega`` rad/s, ``damping``, ``delay`` s, ``feedforward``); the series of
     ``H(s) e^{-s tau} - 1``.
     """
-    wn, z, tau = _omega(servo), servo.damping, servo.delay
+    wn, z, tau = servo.omega, servo.damping, servo.delay
     num = [wn * wn, 2.0 * z * wn] if servo.feedforward else [wn * wn]
     h = _series(np.asarray(num, float), np.array([wn * wn, 2.0 * z * wn, 1.0]), 3)
     d = np.array([(-tau) ** k / math.factorial(k) for k in range(4)])
@@ -87,7 +69,7 @@ class ServoRows:
     mean duration of blocks ``i - 1`` and ``i`` (``dt`` for the first, against ``u_prev``).
     """
 
-    def __init__(self, grid, servo, fraction: float, blocks: int):
+    def __init__(self, grid, servo: ServoParams, fraction: float, blocks: int):
         self.coef = servo_error_coefficients(servo)
         c1, c2, c3 = self.coef
         n, h = grid.n, grid.h

@@ -55,7 +55,8 @@ from __future__ import annotations
 import numpy as np
 
 from .mpc_model import GridMaps, KinematicFunctions, PerceptionMaps, prediction_grid
-from .mpc_servo import DefaultServo, ServoRows
+from ..platform.actuators import ServoParams
+from .mpc_servo import ServoRows
 
 __all__ = ["RTIProblem", "QPSolution", "solver_options", "PENALTY", "N_SLACK",
            "SERVO_BLOCKS"]
@@ -130,8 +131,8 @@ class RTIProblem:
 
     def set_servo(self, servo):
         """The servo whose tracking the plan respects (a ``ServoParams``; None: the default
-        8 Hz, 0.7, 5 ms servo of :mod:`cueing.motion.servo`)."""
-        sr = ServoRows(self.grid, DefaultServo() if servo is None else servo,
+        ``ServoParams()``, 8 Hz, 0.7, 5 ms, feed-forward)."""
+        sr = ServoRows(self.grid, ServoParams() if servo is None else servo,
                        self.params.servo_spec_fraction, SERVO_BLOCKS)
         Ss = np.tile(np.eye(6), (sr.n, 1))
         self.servo_rows, self._A_soft = sr, np.block([[sr.M, -Ss], [sr.M, Ss]])
