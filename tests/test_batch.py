@@ -50,7 +50,7 @@ def test_batch_equals_per_case_runs():
     assert sum(len(iv) for _, iv in alone) > 0            # the limiter acted somewhere
     for (rec, iv), brec, p in zip(alone, records, preps):
         assert brec.completed == rec.completed == t.size and brec.error is None
-        assert brec.columns == rec.columns
+        assert brec.slices == rec.slices and brec.signal_columns == rec.signal_columns
         np.testing.assert_allclose(brec.table, rec.table, rtol=0, atol=1e-12)
         biv = p[3].limiter.interventions
         assert [(x.t, x.actuator, x.kind) for x in biv] == [(x.t, x.actuator, x.kind) for x in iv]

@@ -77,8 +77,8 @@ _LOOP = build_loop(config_from_dict({"aircraft": {"profile": "rest"}}), PLATFORM
 
 def _check_record(rec, loop):
     n = rec.completed
-    L = rec["cmd_lengths"][:n]
-    assert np.all(np.isfinite(L)) and np.all(np.isfinite(rec["command"][:n]))
+    L = rec["cmd_L"][:n]
+    assert np.all(np.isfinite(L)) and np.all(np.isfinite(rec["cmd"][:n]))
     lim = loop.limiter
     assert np.all(L >= lim.lo - 1e-12) and np.all(L <= lim.hi + 1e-12)
     if n >= 2:

@@ -62,7 +62,7 @@ def _run(plat, servo=True, feedback=True):
 
 def test_the_feedback_is_the_recorded_estimate_every_frame(plat):
     rec, washout, _, _ = _run(plat)
-    est = rec["estimate"]
+    est = rec["est"]
     assert len(washout.seen) == est.shape[0]
     for k, seen in enumerate(washout.seen):
         assert seen is not None, k
@@ -74,31 +74,31 @@ def test_the_feedback_is_the_recorded_estimate_every_frame(plat):
 
 def test_the_estimate_is_the_inverse_of_the_measured_lengths(plat):
     rec, _, loop, _ = _run(plat)
-    meas, act = rec["meas_lengths"], rec["act_lengths"]
+    meas, act = rec["meas_L"], rec["act_L"]
     err = meas - act                                      # the sensors did measure
     assert err.std() == pytest.approx(NOISE, rel=0.1) and abs(err.mean()) < 0.1 * NOISE
     neutral = plat.neutral_pose
     trim = neutral + ClassicalWashout(DT).reset(*(c[0] for c in _cues()[1:])).pose
     assert trim[4] > 0.05                                 # a tilted start
     inv = InverseTransformation(plat, frame_time=DT, check_stroke=False).reset(trim)
-    np.testing.assert_allclose(rec["estimate"] + neutral, inv.run(meas), atol=1e-12)
+    np.testing.assert_allclose(rec["est"] + neutral, inv.run(meas), atol=1e-12)
 
 
 def test_the_servo_follows_the_limited_command(plat):
     rec, _, _, sp = _run(plat)
-    cmd = rec["cmd_lengths"]
-    req = plat.leg_lengths(plat.pose_from_excursion(rec["request"]))
+    cmd = rec["cmd_L"]
+    req = plat.leg_lengths(plat.pose_from_excursion(rec["req"]))
     assert np.abs(cmd - req).max() > 0.01                 # the limiter did act
-    servo = MotionBase(plat, DT, sp).reset(rec["act_lengths"][0])
-    np.testing.assert_allclose(rec["act_lengths"][1:], servo.run(cmd)[:-1], atol=1e-12)
+    servo = MotionBase(plat, DT, sp).reset(rec["act_L"][0])
+    np.testing.assert_allclose(rec["act_L"][1:], servo.run(cmd)[:-1], atol=1e-12)
     # the recorded command pose is the pose of the limited lengths, not the request
-    np.testing.assert_allclose(plat.leg_lengths(plat.pose_from_excursion(rec["command"])), cmd,
+    np.testing.assert_allclose(plat.leg_lengths(plat.pose_from_excursion(rec["cmd"])), cmd,
                                atol=1e-9)
 
 
 def test_an_ideal_base_is_at_the_limited_command_one_frame_later(plat):
     rec, _, _, _ = _run(plat, servo=False)
-    cmd = rec["cmd_lengths"]
-    req = plat.leg_lengths(plat.pose_from_excursion(rec["request"]))
+    cmd = rec["cmd_L"]
+    req = plat.leg_lengths(plat.pose_from_excursion(rec["req"]))
     assert np.abs(cmd - req).max() > 0.01
-    np.testing.assert_array_equal(rec["act_lengths"][1:], cmd[:-1])
+    np.testing.assert_array_equal(rec["act_L"][1:], cmd[:-1])

@@ -333,3 +333,29 @@ def test_weights_that_leave_no_lq_solution_are_a_config_error_naming_the_channel
     with pytest.raises(ConfigError, match=f"washout.params.{channel}: the LQ design has no "
                                           "stabilising solution"):
         OptimalWashout(DT, {channel: zero})
+
+
+@pytest.mark.parametrize("branch", ["solver_fails", "pole_just_right", "pole_just_left"])
+def test_no_lq_solution_is_the_same_error_whichever_way_the_solver_rounds(monkeypatch, branch):
+    """A free integrator puts a closed-loop pole at 0: ``control.lqr`` raises on one
+    machine and returns a pole at +-1e-6 on another.  Each branch, forced here, is the same
+    ConfigError at the channel's key."""
+    import control
+
+    from cueing.errors import ConfigError
+    from cueing.washout import optimal_design as od
+
+    real = control.lqr
+
+    def rounded(A, B, Q, R, N):
+        if branch == "solver_fails":
+            raise np.linalg.LinAlgError("failed to find a finite solution")
+        K, P, E = real(A, B, Q, R, N)
+        E = np.array(E, dtype=complex)
+        E[np.argmax(E.real)] = 1e-6 if branch == "pole_just_right" else -0.1 * od.STABILITY_MARGIN
+        return K, P, E
+
+    monkeypatch.setattr(control, "lqr", rounded)
+    with pytest.raises(ConfigError, match="washout.params.surge_pitch: the LQ design has no "
+                                          "stabilising solution"):
+        OptimalWashout(DT)

@@ -45,3 +45,35 @@ def test_a_file_that_is_not_a_signal_table_is_refused(tmp_path):
     got = NamedSignals.from_csv(bad, {})
     assert got.signal_columns == {"a": ("x", "y")}
     np.testing.assert_array_equal(got["a"], [[1, 2], [3, 4]])
+
+
+def test_a_loop_record_is_named_signals_with_the_runs_names(tmp_path):
+    """The loop's record and the run built from it are one type with one set of names: the
+    record's signals are the run's, frame for frame, and its CSV reads back as a run's."""
+    from cueing.motion.loop import LOOP_SIGNALS, RESERVED_SIGNALS
+    from cueing.runs.result import SIGNAL_COLUMNS
+    from cueing.runs.simulate import prepare
+
+    assert set(RESERVED_SIGNALS) == set(SIGNAL_COLUMNS)
+    assert all(SIGNAL_COLUMNS[name] == cols for name, cols in LOOP_SIGNALS.items())
+    _, _, (t, f, w), loop, _ = prepare({"duration": 2.0, "aircraft": {"profile": "takeoff"}})
+    record = loop.run(t, f, w)
+    assert isinstance(record, NamedSignals)
+    run = simulate({"duration": 2.0, "aircraft": {"profile": "takeoff"}})
+    for name in (*LOOP_SIGNALS, *record.washout_signals):
+        np.testing.assert_array_equal(record[name], run.signals[name], err_msg=name)
+        assert record.signal_columns[name] == run.signal_columns[name]
+    np.testing.assert_array_equal(record["cmd_z"], record["cmd"][:, 2])
+    record.to_csv(tmp_path / "record.csv")
+    back = RunResult.from_csv(tmp_path / "record.csv")
+    assert back.columns() == record.columns()
+    np.testing.assert_allclose(back["est"], record["est"], rtol=5e-9, atol=1e-15)
+
+
+@pytest.mark.parametrize("name", ["cmd", "sim", "ac"])
+def test_a_washout_signal_may_not_take_a_runs_name(name):
+    from cueing.motion import LoopRecord
+
+    with pytest.raises(ConfigError, match=f"washout signal '{name}': the name is the run's own"):
+        LoopRecord.allocate(np.zeros(3), {name: ("a", "b")})
+    assert "tilt" in LoopRecord.allocate(np.zeros(3), {"tilt": ("a", "b")})

@@ -50,7 +50,7 @@ def test_the_optimal_batch_equals_per_case_runs(feedback):
     assert sum(n for _, n in alone) > 0                  # the limiter acted somewhere
     for (rec, n), brec, p in zip(alone, records, preps):
         assert brec.completed == rec.completed == t.size and brec.error is None
-        assert brec.columns == rec.columns and "tilt_rate" in brec.columns
+        assert brec.slices == rec.slices and "tilt_rate" in brec
         np.testing.assert_allclose(brec.table, rec.table, rtol=0, atol=1e-12)
         assert len(p[3].limiter.interventions) == n
 

@@ -40,7 +40,7 @@ def test_with_an_ideal_base_feedback_changes_nothing(plat):
     rec_open, _ = _run(plat, OptimalWashout(DT), cues, feedback=False)
     rec_fb, _ = _run(plat, OptimalWashout(DT), cues, feedback=True)
     # what remains is the one-iteration inverse's estimation error (about 1e-5 m, rad)
-    np.testing.assert_allclose(rec_fb["request"], rec_open["request"], atol=5e-5)
+    np.testing.assert_allclose(rec_fb["req"], rec_open["req"], atol=5e-5)
 
 
 @pytest.mark.parametrize("profile", ["pitch_doublet", "engine_failure"])
@@ -60,4 +60,4 @@ def test_adaptive_washout_ignores_feedback(plat):
     cues = aircraft.profile("pitch_doublet", dt=DT)
     rec_open, _ = _run(plat, AdaptiveWashout(DT), cues, feedback=False, hz=2.0)
     rec_fb, _ = _run(plat, AdaptiveWashout(DT), cues, feedback=True, hz=2.0)
-    np.testing.assert_array_equal(rec_fb["request"], rec_open["request"])
+    np.testing.assert_array_equal(rec_fb["req"], rec_open["req"])

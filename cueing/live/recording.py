@@ -60,7 +60,7 @@ def live_result(session):
     fed = np.asarray(rec.fed, dtype=float).reshape(-1, 6)
     result = build_result(session.platform, record.t, fed[:, :3], fed[:, 3:], record,
                           dt=cfg.dt, r_pilot=cfg.pilot.offset, limiter=session.loop.limiter,
-                          error=rec.error, washout_signals=session.loop.washout.signals)
+                          error=rec.error)
     result.signals["rx"] = np.asarray(rec.rx, dtype=float).reshape(-1, 6)
     result.signal_columns["rx"] = CUE_AXES
     result.signals["live"] = np.column_stack(

@@ -129,12 +129,12 @@ class BatchLoop:
             raise ValueError(f"F, W: expected shape ({B}, {n}, 3), found {F.shape}, {W.shape}")
         self._start(F, W)
         signals = self.washout.signals
-        columns = LoopRecord.allocate(t[:1], signals).columns
+        layout = LoopRecord.allocate(t[:1], signals)
+        columns, self._labels = layout.slices, layout.signal_columns
         width = max(sl.stop for sl in columns.values())
-        self._signal_start = columns["estimate"].stop if width > columns["estimate"].stop \
-            else None
+        self._signal_start = columns["est"].stop if width > columns["est"].stop else None
         table = _record_table((n, B, width))           # frame-major: case b is table[:, b]
-        self._table, self._t, self._command = table, t, columns["command"]
+        self._table, self._t, self._command = table, t, columns["cmd"]
         self._k = 0                                    # the frame being stepped
         frame_ns = np.zeros(n, dtype=np.int64)
         self._done = np.full(B, n, dtype=int)          # frames completed per case
@@ -166,8 +166,9 @@ class BatchLoop:
         for b in range(self.B):
             done = int(self._done[b])
             self._table[done:, b] = np.nan
-            recs.append(LoopRecord(self._t.copy(), self._table[:, b], dict(columns),
-                                   share.copy(), done, self._errors.get(b)))
+            recs.append(LoopRecord.from_table(self._t.copy(), self._table[:, b], columns,
+                                              self._labels, share.copy(), done,
+                                              self._errors.get(b)))
         return recs
 
     def _fail(self, b, k, exc):
@@ -234,9 +235,8 @@ class BatchLoop:
             self._L_act = L_cmd
         else:
             self.servo.step(L_cmd)
-        for name, value in (("request", pose), ("command", pose_cmd - neutral),
-                            ("cmd_lengths", L_cmd), ("act_lengths", L_act),
-                            ("meas_lengths", L_meas), ("estimate", est)):
+        for name, value in (("req", pose), ("cmd", pose_cmd - neutral), ("cmd_L", L_cmd),
+                            ("act_L", L_act), ("meas_L", L_meas), ("est", est)):
             row[:, columns[name]] = value
         if self._signal_start is not None:
             row[:, self._signal_start:] = self.washout.frame_signals()

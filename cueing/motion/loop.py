@@ -20,71 +20,87 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..constants import LEG_NAMES, POSE_AXES
 from ..platform import kinematics as kin
+from ..signals import NamedSignals
 from ..errors import ConfigError, ConvergenceError, StrokeError
 from ..platform.inverse import InverseTransformation, solve_pose
 from ..validation import check_array
 from .limiter import Limiter
 from .servo import MotionBase, Potentiometers
 
-__all__ = ["Figure6Loop", "LoopRecord", "LOOP_COLUMNS", "command_pose", "limited_pose_error"]
+__all__ = ["Figure6Loop", "LoopRecord", "LOOP_SIGNALS", "LOOP_COLUMNS", "RESERVED_SIGNALS",
+           "command_pose", "limited_pose_error"]
 
 
-#: The loop's own per-frame blocks, in table order, each (N, 6): the washout's request
-#: (excursion), the command after the limiter (excursion), the commanded, actual and measured
-#: lengths, and the inverse transformation's estimate (excursion).
-LOOP_COLUMNS = ("request", "command", "cmd_lengths", "act_lengths", "meas_lengths", "estimate")
+#: The loop's own per-frame signals, in table order, each (N, 6), named as in a run's
+#: ``timeseries.csv`` (:data:`cueing.runs.result.SIGNAL_COLUMNS`): the washout's request
+#: (excursion), the command after the limiter (excursion), the commanded, actual and
+#: measured lengths, and the inverse transformation's estimate (excursion); name -> column
+#: suffixes.
+LOOP_SIGNALS = {"req": POSE_AXES, "cmd": POSE_AXES, "cmd_L": LEG_NAMES, "act_L": LEG_NAMES,
+                "meas_L": LEG_NAMES, "est": POSE_AXES}
+LOOP_COLUMNS = tuple(LOOP_SIGNALS)
+
+#: Names a washout's signals may not take: the loop's and those a run adds to them (the
+#: aircraft cues, the true actual pose, the platform's cues).
+RESERVED_SIGNALS = LOOP_COLUMNS + ("ac", "act", "sim")
 
 
 @dataclass
-class LoopRecord:
-    """Per-frame histories of one loop run, addressed by name: ``record["command"]``.
+class LoopRecord(NamedSignals):
+    """Per-frame histories of one loop run: named signals (:class:`cueing.signals.
+    NamedSignals`, the one result type), read by name (``record["cmd"]``, (N, 6)) or by
+    column (``record["cmd_z"]``) and saved by :meth:`~cueing.signals.NamedSignals.to_csv`.
 
-    ``table`` (N, k) holds one row per frame: the :data:`LOOP_COLUMNS` blocks, then the
-    per-frame signals the washout declares (``washout.signals``, e.g. ``"tilt_rate"``
-    (N, 2)).  ``columns`` maps each name to its slice of the table.  ``t`` (N,) is the
-    time, ``frame_ns`` the wall time of each frame, ``completed`` the number of frames
-    done; a run that failed part-way has ``error`` set (the exception) and holds the
-    frames completed before it; a run stopped by SIGINT or SIGTERM (a KeyboardInterrupt)
-    has ``interrupted`` set (the signal's name) and holds the frames completed before it.
+    The signals are views of ``table`` (N, k), one row per frame: the :data:`LOOP_SIGNALS`,
+    then the per-frame signals the washout declares (``washout.signals``, e.g.
+    ``"tilt_rate"`` (N, 2)); ``slices`` maps each name to its columns of the table.
+    ``t`` (N,) is the time, ``frame_ns`` the wall time of each frame, ``completed`` the
+    number of frames done; a run that failed part-way has ``error`` set (the exception) and
+    holds the frames completed before it; a run stopped by SIGINT or SIGTERM (a
+    KeyboardInterrupt) has ``interrupted`` set (the signal's name) and holds the frames
+    completed before it.
     """
 
-    t: np.ndarray
-    table: np.ndarray
-    columns: dict
-    frame_ns: np.ndarray
+    table: np.ndarray = None
+    slices: dict = field(default_factory=dict)
+    frame_ns: np.ndarray = None
     completed: int = 0
     error: Exception | None = None
     warnings: list = field(default_factory=list)
     interrupted: str | None = None
 
-    def __getitem__(self, name: str) -> np.ndarray:
-        """The columns of ``name``, all N rows (a view)."""
-        return self.table[:, self.columns[name]]
-
     def __contains__(self, name: str) -> bool:
-        return name in self.columns
+        return name in self.signals
 
     @property
     def washout_signals(self) -> tuple:
         """Names of the washout's declared signals in the record."""
-        return tuple(k for k in self.columns if k not in LOOP_COLUMNS)
+        return tuple(k for k in self.signals if k not in LOOP_SIGNALS)
+
+    @classmethod
+    def from_table(cls, t, table, slices, signal_columns, frame_ns, completed=0,
+                   error=None) -> "LoopRecord":
+        """The record whose signals are the ``slices`` of ``table`` (N, k), as views."""
+        signals = {name: table[:, sl] for name, sl in slices.items()}
+        return cls(t, signals, dict(signal_columns), table, dict(slices), frame_ns,
+                   completed, error)
 
     @classmethod
     def allocate(cls, t, signals) -> "LoopRecord":
         """An empty (NaN) record for times ``t`` (N,) and the washout's ``signals``
         (name -> column names)."""
-        columns, start = {}, 0
-        for name, width in [(c, 6) for c in LOOP_COLUMNS] + [
-                (k, len(v)) for k, v in signals.items()]:
-            if name in columns:
-                raise ConfigError(f"washout signal {name!r}: the name is the loop's own; "
-                                 f"expected a name other than {', '.join(LOOP_COLUMNS)}")
-            columns[name] = slice(start, start + width)
-            start += width
+        slices, labels, start = {}, {}, 0
+        for name, cols in [*LOOP_SIGNALS.items(), *signals.items()]:
+            if name in slices or (name in RESERVED_SIGNALS and name not in LOOP_SIGNALS):
+                raise ConfigError(f"washout signal {name!r}: the name is the run's own; "
+                                  f"expected a name other than {', '.join(RESERVED_SIGNALS)}")
+            slices[name], labels[name] = slice(start, start + len(cols)), tuple(cols)
+            start += len(cols)
         t = np.asarray(t, dtype=float)
-        return cls(t, np.full((t.size, start), np.nan), columns,
-                   np.zeros(t.size, dtype=np.int64))
+        return cls.from_table(t, np.full((t.size, start), np.nan), slices, labels,
+                              np.zeros(t.size, dtype=np.int64))
 
 
 def _check_histories(t, f, w):
@@ -191,10 +207,10 @@ class Figure6Loop:
     def step(self, t, f, w):
         """One frame at time t (s) for cues f (3,) m/s^2 and w (3,) rad/s, after :meth:`start`.
 
-        Returns ``(request, command, cmd_lengths, act_lengths, meas_lengths, estimate)``,
-        each (6,), the :data:`LOOP_COLUMNS` row :meth:`run` records (``command`` and
-        ``request`` as excursions from neutral, lengths in m); the washout's
-        ``frame_signals()`` give its signals for the frame.  Raises what the frame raises.
+        Returns ``(req, cmd, cmd_L, act_L, meas_L, est)``, each (6,), the
+        :data:`LOOP_SIGNALS` row :meth:`run` records (``cmd`` and ``req`` as excursions
+        from neutral, lengths in m); the washout's ``frame_signals()`` give its signals
+        for the frame.  Raises what the frame raises.
         """
         neutral = self._neutral
         req, pose_cmd, L_cmd, L_act, L_meas, est = self._frame(t, f, w, neutral)
@@ -233,7 +249,7 @@ class Figure6Loop:
             rec.error = exc
         except KeyboardInterrupt as exc:        # SIGINT / SIGTERM: keep it, say so
             rec.interrupted = getattr(exc, "signal_name", "SIGINT")
-        rec["command"][:rec.completed] -= neutral          # absolute -> excursion
+        rec["cmd"][:rec.completed] -= neutral          # absolute -> excursion
         return rec
 
     def _frame(self, t, f, w, neutral):

@@ -175,8 +175,8 @@ def point_warnings(test, pt, settle_time: float, tolerance: float) -> list:
 def _true_poses(platform, record, rows):
     """Converged poses (excursions) of the actual lengths at record rows ``rows`` (slice)."""
     neutral = platform.neutral_pose
-    guess = record["command"][rows.start - 1:rows.stop - 1] + neutral
-    pose, report = solve_pose(platform, record["act_lengths"][rows], guess=guess, tol=1e-12,
+    guess = record["cmd"][rows.start - 1:rows.stop - 1] + neutral
+    pose, report = solve_pose(platform, record["act_L"][rows], guess=guess, tol=1e-12,
                               check_stroke=False)
     if not np.all(report.converged):
         raise ConfigError("the true pose of the actual lengths did not converge in the fit "

@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import CueingError
+from ..errors import ConfigError, CueingError
+from ..runs.result import RunResult
 from ..yamlio import load_yaml
 
 __all__ = ["ReportError", "RunData", "read_run", "read_json", "REQUIRED_COLUMNS"]
@@ -48,8 +49,10 @@ class RunData:
         The run's name (``config.yaml``'s ``name``, else the folder's).
     t : ndarray (N,)
         Time, s.
-    columns : dict of str -> ndarray (N,)
-        Every column of ``timeseries.csv`` by name (``cmd_L3``, ``sim_fx``, ...).
+    signals : cueing.runs.RunResult
+        ``timeseries.csv`` as the run's named signals (:meth:`RunResult.from_csv`, the one
+        way a run's signals are loaded): a signal by name (``signals["cmd"]``, (N, 6)) or
+        a column by its CSV name (``signals["cmd_L3"]``, ``signals["sim_fx"]``, (N,)).
     summary : dict
         ``summary.json``.
     config : dict
@@ -61,7 +64,7 @@ class RunData:
     path: Path
     name: str
     t: np.ndarray
-    columns: dict
+    signals: RunResult
     summary: dict
     config: dict
     config_text: str = ""
@@ -73,9 +76,6 @@ class RunData:
         dt = self.config.get("dt")
         return float(dt) if dt else float(np.median(np.diff(self.t)))
 
-    def stack(self, prefix: str, suffixes) -> np.ndarray:
-        """Columns ``prefix + suffix`` side by side (N, len(suffixes))."""
-        return np.column_stack([self.columns[prefix + s] for s in suffixes])
 
 
 def read_json(path: Path, folder: Path, expect=dict):
@@ -129,18 +129,15 @@ def _check_summary(path: Path, summary: dict) -> None:
                           "the report needs a complete run")
 
 
-def _read_table(path: Path, folder: Path):
+def _read_signals(path: Path, folder: Path) -> RunResult:
     try:
-        with path.open() as fh:
-            header = fh.readline().strip().split(",")
-            data = np.loadtxt(fh, delimiter=",", ndmin=2)
-    except (OSError, ValueError) as exc:
+        signals = RunResult.from_csv(path)
+    except (OSError, ConfigError) as exc:
         raise ReportError(f"{folder}: {path.name} cannot be read as numbers ({exc})") from None
-    if data.shape[0] < 3 or data.shape[1] != len(header):
-        raise ReportError(f"{folder}: {path.name} has {data.shape[0]} rows of {data.shape[1]} "
-                          f"values under {len(header)} column names; expected at least 3 rows, "
-                          "one value per column")
-    return {c: data[:, j] for j, c in enumerate(header)}
+    if signals.t.size < 3:
+        raise ReportError(f"{folder}: {path.name} has {signals.t.size} rows; expected at "
+                          "least 3")
+    return signals
 
 
 def _read_interventions(path: Path, folder: Path) -> list:
@@ -169,13 +166,14 @@ def read_run(path) -> RunData:
         config = load_yaml(path / "config.yaml") or {}
     except CueingError as exc:
         raise ReportError(f"{path}: config.yaml cannot be read ({exc})") from None
-    columns = _read_table(path / "timeseries.csv", path)
-    missing = [c for c in REQUIRED_COLUMNS if c not in columns]
+    signals = _read_signals(path / "timeseries.csv", path)
+    present = set(signals.columns())
+    missing = [c for c in REQUIRED_COLUMNS if c not in present]
     if missing:
         raise ReportError(f"{path}: timeseries.csv lacks the columns {', '.join(missing[:8])}"
                           f"{', ...' if len(missing) > 8 else ''}; written by an older cueing? "
                           "(run it again to report it)")
     name = str(config.get("name") or path.name) if isinstance(config, dict) else path.name
-    return RunData(path, name, columns["t"], columns, summary,
+    return RunData(path, name, signals.t, signals, summary,
                    config if isinstance(config, dict) else {}, text,
                    _read_interventions(path / "interventions.csv", path))

@@ -62,7 +62,7 @@ def cues_figure(runs, fig_id):
     first run's aircraft cue in a grey band of ± the perception threshold."""
     data = []
     for j, ax in enumerate(CUE_AXES):
-        ac = line(runs[0].t, runs[0].columns[f"ac_{ax}"], "", scale=_SCALE[j], panel=j + 1)
+        ac = line(runs[0].t, runs[0].signals[f"ac_{ax}"], "", scale=_SCALE[j], panel=j + 1)
         band = _threshold_band(runs[0], j, ax, ac)
         if band is not None:
             data.append(band)
@@ -70,11 +70,11 @@ def cues_figure(runs, fig_id):
         name = _label(run, runs)
         for j, ax in enumerate(CUE_AXES):
             first = j == 0
-            data.append(line(run.t, run.columns[f"ac_{ax}"], f"aircraft: {name}",
+            data.append(line(run.t, run.signals[f"ac_{ax}"], f"aircraft: {name}",
                              panel=j + 1, color="#000000" if k == 0 else _color(k),
                              dash="solid" if k == 0 else "dot", legend=first,
                              column=f"ac_{ax}", scale=_SCALE[j]))
-            data.append(line(run.t, run.columns[f"sim_{ax}"], f"platform: {name}",
+            data.append(line(run.t, run.signals[f"sim_{ax}"], f"platform: {name}",
                              panel=j + 1, color=_color(k), legend=first, column=f"sim_{ax}",
                              scale=_SCALE[j]))
     layout = grid_layout(3, 2, CUE_LABELS, title="Cues at the pilot: aircraft vs platform; "
@@ -88,7 +88,7 @@ def _perceived(run, prefix):
     models = (run.summary.get("metrics") or {}).get("perception") or {}
     model = VestibularModel(run.dt, canal=models.get("canal", "chalmers"),
                             otolith=models.get("otolith", "chalmers"))
-    cues = run.stack(f"{prefix}_", CUE_AXES)
+    cues = run.signals[prefix]
     p = model.perceive(cues[:, :3] - [0.0, 0.0, -G], cues[:, 3:])
     return np.hstack([p.f, p.w])
 
@@ -129,7 +129,7 @@ def pose_figure(runs, fig_id):
         name = _label(run, runs)
         for j, ax in enumerate(POSE_AXES):
             for sig, what, dash, width in styles:
-                data.append(line(run.t, run.columns[f"{sig}_{ax}"], f"{what}: {name}",
+                data.append(line(run.t, run.signals[f"{sig}_{ax}"], f"{what}: {name}",
                                  panel=j + 1, color=_color(k), dash=dash, width=width,
                                  legend=j == 0, column=f"{sig}_{ax}", scale=_SCALE[j]))
     layout = grid_layout(3, 2, POSE_LABELS, title="Platform pose: request, command, actual")
@@ -151,7 +151,7 @@ def _margin_marker(run, k, name):
     leg, sample = ws.get("worst_actuator"), ws.get("worst_sample")
     if leg is None or sample is None or not 0 <= sample < run.t.size:
         return []
-    value = float(run.columns[f"act_L{leg}"][sample])
+    value = float(run.signals[f"act_L{leg}"][sample])
     return [{"type": "scatter", "mode": "markers+text", "x": [float(run.t[sample])],
              "y": [value], "name": f"smallest margin: {name}", "legendgroup": f"m{k}",
              "marker": {"symbol": "star", "size": 14, "color": _color(k)},
@@ -183,9 +183,9 @@ def legs_figure(runs, fig_id):
     for k, run in enumerate(runs):
         name = _label(run, runs)
         for i, leg in enumerate(LEG_NAMES):
-            data.append(line(run.t, run.columns[f"cmd_{leg}"], f"{leg} command: {name}",
+            data.append(line(run.t, run.signals[f"cmd_{leg}"], f"{leg} command: {name}",
                              color=COLORS[i], group=f"{leg}{k}", column=f"cmd_{leg}"))
-            data.append(line(run.t, run.columns[f"act_{leg}"], f"{leg} actual: {name}",
+            data.append(line(run.t, run.signals[f"act_{leg}"], f"{leg} actual: {name}",
                              color=COLORS[i], dash="dash", width=0.8, legend=False,
                              group=f"{leg}{k}", column=f"act_{leg}"))
         data += _intervention_marker(run, k, name) + _margin_marker(run, k, name)
@@ -204,7 +204,7 @@ def servo_figure(runs, fig_id):
     data, shapes = [], []
     for k, run in enumerate(runs):
         name = _label(run, runs)
-        cmd, act = run.stack("cmd_", POSE_AXES), run.stack("act_", POSE_AXES)
+        cmd, act = run.signals["cmd"], run.signals["act"]
         err = act[1:] - cmd[:-1]
         for j in range(6):
             data.append(line(run.t[1:], err[:, j], f"actual - command: {name}", panel=j + 1,

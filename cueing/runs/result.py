@@ -190,45 +190,38 @@ def _measurement_warnings(platform, meas, warnings):
 
 
 def build_result(platform, cues_t, ac_f, ac_w, record, *, dt, r_pilot=(0.0, 0.0, 0.0),
-                 limiter=None, warnings=(), error=None, washout_signals=None,
-                 max_listed: int = 1000) -> RunResult:
+                 limiter=None, warnings=(), error=None, max_listed: int = 1000) -> RunResult:
     """Turn a :class:`cueing.motion.LoopRecord` into a :class:`RunResult`.
 
-    ``washout_signals`` (name -> column suffixes, the washout's ``signals``) names the
-    columns of the washout's signals in the record; they become signals of the result (and
-    columns ``name_suffix`` of ``timeseries.csv``).
-
-    The truth is the converged pose of the actual lengths; the simulator cues come from it
-    by central differences (:func:`numpy.gradient`) and :func:`cueing.perception.pilot_cues.pilot_cues`.
-    ``summary.json`` lists the first ``max_listed`` limiter interventions (all are in
-    ``RunResult.interventions``).
+    The record's signals, the loop's (``req``, ``cmd``, ``cmd_L``, ``act_L``, ``meas_L``,
+    ``est``) and the washout's (with their column suffixes, ``record.signal_columns``), are
+    the result's, over the frames completed; the run adds the aircraft cues ``ac`` and the
+    truth ``act``, the converged pose of the actual lengths, and from it the simulator cues
+    ``sim`` by central differences (:func:`numpy.gradient`) and
+    :func:`cueing.perception.pilot_cues.pilot_cues`.  ``summary.json`` lists the first
+    ``max_listed`` limiter interventions (all are in ``RunResult.interventions``).
     """
     n = record.completed
     sl = slice(0, n)
     warnings = list(warnings) + list(record.warnings)
-    command = record["command"][sl]
-    act = _truth(platform, record["act_lengths"][sl], command, warnings)
-    _measurement_warnings(platform, record["meas_lengths"][sl], warnings)
-    sig = {"ac": np.hstack([ac_f[sl], ac_w[sl]]), "req": record["request"][sl],
-           "cmd": command, "cmd_L": record["cmd_lengths"][sl],
-           "act_L": record["act_lengths"][sl], "meas_L": record["meas_lengths"][sl],
-           "act": act, "est": record["estimate"][sl]}
+    sig = {"ac": np.hstack([ac_f[sl], ac_w[sl]])}
+    sig.update((name, values[sl]) for name, values in record.signals.items())
+    command = sig["cmd"]
+    sig["act"] = act = _truth(platform, sig["act_L"], command, warnings)
+    _measurement_warnings(platform, sig["meas_L"], warnings)
     res = RunResult(np.asarray(cues_t[sl], dtype=float), sig, warnings=warnings, error=error,
                     interrupted=record.interrupted, frames_planned=int(record.t.size))
+    for name in record.washout_signals:             # what the washout declared, by name
+        res.signal_columns[name] = record.signal_columns[name]
     if n >= 3:
         vel = np.gradient(act, dt, axis=0)
         acc = np.gradient(vel, dt, axis=0)
         sim = pilot_cues(act, vel, acc, r_pilot)
         sig["sim"] = np.hstack([sim.f, sim.w])
-        tilt = record["tilt_rate"][sl] if "tilt_rate" in record else None
+        tilt = sig.get("tilt_rate")
         res.metrics = cueing_metrics(dt, ac_f[sl], ac_w[sl], sim.f, sim.w, platform=platform,
                                      excursion=act, tilt_rate=tilt)
-        res.servo = _servo_performance(dt, command, act, record["estimate"][sl])
-    for name in record.washout_signals:             # what the washout declared, by name
-        sig[name] = record[name][sl]
-        width = sig[name].shape[1]
-        res.signal_columns[name] = tuple((washout_signals or {}).get(name)
-                                         or (str(j) for j in range(width)))
+        res.servo = _servo_performance(dt, command, act, sig["est"])
     if limiter is not None:
         t_last = float(record.t[n - 1]) if n else -np.inf       # none of an unfinished frame
         res.interventions = [r for r in limiter.interventions if r.t <= t_last]

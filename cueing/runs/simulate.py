@@ -74,7 +74,6 @@ def run_prepared(cfg, platform, cues, loop, warnings, progress=None, after_loop=
                  f"{bounded(exc)}")
     with np.errstate(all="ignore"):     # a metric that overflows is reported as null
         result = build_result(platform, t, f, w, record, dt=cfg.dt, r_pilot=cfg.pilot.offset,
-                              limiter=loop.limiter, warnings=warnings, error=error,
-                              washout_signals=loop.washout.signals)
+                              limiter=loop.limiter, warnings=warnings, error=error)
     result.washout = loop.washout.summary()
     return result

@@ -38,7 +38,8 @@ import numpy as np
 from ..lti import state_space_matrices
 
 __all__ = ["ChannelModel", "ChannelDesign", "vestibular_matrices", "coupled_model",
-           "heave_model", "yaw_model", "solve", "riccati_residual", "closed_loop"]
+           "heave_model", "yaw_model", "solve", "riccati_residual", "closed_loop",
+           "STABILITY_MARGIN"]
 
 
 def vestibular_matrices(tf):
@@ -179,12 +180,27 @@ class ChannelDesign:
     poles: np.ndarray
 
 
+STABILITY_MARGIN = 1e-4
+"""rad/s: the slowest closed-loop pole a washout may have (a time constant of 2.8 h).  A
+slower one is a platform integrator the weights leave free."""
+
+
 def solve(model: ChannelModel) -> ChannelDesign:
-    """Solve the channel's LQ problem with :func:`control.lqr` (cross term ``N``)."""
+    """Solve the channel's LQ problem with :func:`control.lqr` (cross term ``N``).
+
+    Raises ValueError where there is no stabilising solution: whether the Riccati solver
+    itself fails or returns a closed loop with a pole at ``Re s >= -STABILITY_MARGIN``
+    (weights that leave an integrator free put a pole at 0, which the solver's rounding
+    puts a little to one side or the other, or reports as a failure, machine by machine).
+    """
     import control
 
     K, P, E = control.lqr(model.A, model.B, model.Q, model.R_total, model.N)
-    return ChannelDesign(model, np.asarray(K, float), np.asarray(P, float), np.asarray(E))
+    E = np.asarray(E)
+    if not np.all(np.isfinite(E)) or E.real.max() >= -STABILITY_MARGIN:
+        raise ValueError(f"closed-loop pole at Re s = {E.real.max():.3g} rad/s, expected "
+                         f"< -{STABILITY_MARGIN:g}")
+    return ChannelDesign(model, np.asarray(K, float), np.asarray(P, float), E)
 
 
 def riccati_residual(design: ChannelDesign) -> float:
