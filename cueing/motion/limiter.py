@@ -74,6 +74,10 @@ class Limiter:
         Actuator rate (m/s) and acceleration (m/s^2) limits (those of the servo).
     margin : float
         Distance kept from each end of the stroke, m.
+
+    Its batch form (B cases stepped as arrays, for sweeps) is
+    :class:`cueing.motion.batch_blocks.BatchLimiter`, the same arithmetic on (B, 6) arrays;
+    ``tests/test_batch.py`` holds them equal.  A change here is a change there.
     """
 
     def __init__(self, platform, dt, velocity_limit, acceleration_limit, margin=0.0):

@@ -42,6 +42,10 @@ class MotionBase:
         Frame time, s.
     params : ServoParams, optional
         Defaults to ``ServoParams.for_platform(platform)``.
+
+    Its batch form (B cases stepped as arrays, for sweeps) is
+    :class:`cueing.motion.batch_blocks.BatchServo`, the same arithmetic on (B, 6) arrays;
+    ``tests/test_batch.py`` holds them equal.  A change here is a change there.
     """
 
     def __init__(self, platform, dt: float, params: ServoParams | None = None):

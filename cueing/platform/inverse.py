@@ -294,7 +294,10 @@ class InverseTransformation:
         Frame period, s; used only to seed the predictor from a start ``rate``.
 
     The state may hold any leading batch shape (many independent trajectories at once);
-    a single pose of shape (6,) takes a scalar fast path.
+    a single pose of shape (6,) takes a scalar fast path.  The batched loop of sweeps steps
+    B of these as :class:`cueing.motion.batch_blocks.BatchInverse` (the Newton step of
+    :func:`cueing.platform.batch.newton_step_batch`, pivoted LU on (B, 6, 6));
+    ``tests/test_batch.py`` holds the batched loop equal to the per-case loops.  A change here is a change there.
     """
 
     def __init__(self, platform, iterations: int = 1, predictor: str = "none",
