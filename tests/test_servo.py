@@ -3,6 +3,7 @@ import math
 import numpy as np
 import pytest
 
+from cueing.motion.limiter import braking_distance
 from cueing.motion.servo import MotionBase, Potentiometers, ServoParams
 
 DT = 1 / 60
@@ -84,25 +85,48 @@ def test_rate_and_acceleration_limits(langley):
     np.testing.assert_allclose(out[-1], L0 + 0.6, atol=1e-6)
 
 
+def _cushion_use(room_end, v_end, a):
+    """How much of the room ``room_end`` (m) left at a frame's end the cushion's stop from
+    ``v_end`` (m/s, towards the end) needs: braking by ``a dt`` a frame, trapezoidal, covers
+    ``braking_distance(v) + v dt / 2`` (= v^2 / (2 a) at the rates ``k a dt``, above it
+    between them); <= 1 means the leg can still stop before the end."""
+    return (braking_distance(v_end, a, DT) + 0.5 * v_end * DT) / room_end
+
+
 @pytest.mark.parametrize("end", ["upper", "lower"])
 def test_end_stops_and_cushion(langley, end):
-    """Inside the cushion v^2 <= 2 a d, and the bound is reached (the largest v^2 / (2 a d)
-    is 1), at either end: a bound that is only checked would pass v^2 <= a d too (issue 14,
-    gap 5)."""
+    """Driven far past an end, at either end: inside the cushion the leg can stop before
+    the end at every frame's end (the frame-exact stop, hence v^2 <= 2 a d too, d measured
+    at the frame's end), the bound is reached (its largest use is 1: a bound that is only
+    checked would pass a slower leg too, issue 14 gap 5), held there the rate falls by
+    exactly a dt a frame, and the leg comes to rest exactly at the end without the hard
+    stop ever catching it (issue 21: the earlier v^2 <= 2 a d, with d at the frame's start,
+    let the leg reach the end at 0.08 m/s)."""
     lo, hi = langley.length_limits
     p = ServoParams(cushion=0.2, delay=0.0)
+    a = p.acceleration_limit
     base = MotionBase(langley, DT, p)
     stop, target = (hi, hi + 0.5) if end == "upper" else (lo, lo - 0.5)
-    worst = 0.0
+    sign = 1.0 if end == "upper" else -1.0
+    room, speed = [], []
     for _ in range(400):
-        room = np.abs(stop - base.length)
         base.step(np.full(6, target))
         assert base.length.max() <= hi and base.length.min() >= lo
-        inside = (room < p.cushion) & (room > 0.0)
-        ratio = base.velocity[inside] ** 2 / (2 * p.acceleration_limit * room[inside])
-        worst = max(worst, ratio.max(initial=0.0))
-    assert worst <= 1 + 1e-12 and worst == pytest.approx(1.0, abs=1e-9)
-    np.testing.assert_allclose(base.length, stop, atol=1e-3)      # it arrives, slowly
+        room.append(np.abs(stop - base.length[0]))
+        speed.append(sign * base.velocity[0])
+    room, speed = np.array(room), np.array(speed)
+    inside = (room < p.cushion) & (room > 0.0) & (speed > 0.0)
+    use = _cushion_use(room[inside], speed[inside], a)
+    assert use.max() <= 1 + 1e-9 and use.max() == pytest.approx(1.0, abs=1e-9)
+    assert (speed[inside] ** 2 / (2 * a * room[inside])).max() <= 1 + 1e-9
+    held = np.flatnonzero(inside)[use > 1 - 1e-9]          # the frames at the bound
+    braking = np.diff(speed[held])      # the remainders: into the bound, onto the end
+    assert braking.size >= 2 and np.all(np.diff(held) == 1)
+    np.testing.assert_allclose(braking, -a * DT, rtol=0, atol=1e-9)
+    arrived = np.flatnonzero(room == 0.0)
+    assert arrived.size and np.all(speed[arrived] == 0.0)
+    assert 0.0 < speed[arrived[0] - 1] <= a * DT + 1e-12  # the last braking frame
+    np.testing.assert_allclose(base.length, stop, rtol=0, atol=1e-12)   # at rest at the end
 
 
 def test_hard_end_stop_stops_the_actuator(langley):
@@ -209,11 +233,11 @@ def test_the_fast_path_is_the_full_servo(langley, monkeypatch, cushion, accel):
     if cushion == 0.0:
         assert 200 < lin < n - 200                              # both paths were taken
     else:                                                       # the cushion binds, exactly
-        room = np.minimum(hi - out[:-1], out[:-1] - lo)
-        toward = np.where(hi - out[:-1] < out[:-1] - lo, v[1:], -v[1:]) > 0
-        inside = toward & (room > 0.0) & (room < cushion)
-        worst = (v[1:][inside] ** 2 / (2 * accel * room[inside])).max()
-        assert worst == pytest.approx(1.0, abs=1e-9)
+        room = np.minimum(hi - out, out - lo)
+        signed = np.where(hi - out < out - lo, v, -v)[1:]        # towards the nearer end
+        inside = (signed > 0) & (room[1:] > 0.0) & (room[:-1] < cushion)   # started inside
+        worst = _cushion_use(room[1:][inside], signed[inside], accel).max()
+        assert worst <= 1 + 1e-9 and worst == pytest.approx(1.0, abs=1e-9)
 
 
 def test_one_servo_description(langley):

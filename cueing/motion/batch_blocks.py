@@ -15,7 +15,7 @@ import numpy as np
 from ..errors import ConvergenceError, SingularJacobianError
 from ..platform.batch import newton_step_batch, pivot_order
 from ..platform.inverse import PREDICTORS, _max_steps
-from .limiter import Intervention, stop_rate
+from .limiter import Intervention, braking_distance, stop_rate
 
 __all__ = ["BatchLimiter", "BatchServo", "BatchInverse"]
 
@@ -213,14 +213,22 @@ class BatchServo:
         np.minimum(v_new, v + dv, out=v_new)           # as ufuncs (cheaper on a few cases)
         np.maximum(v_new, -vmax, out=v_new)
         np.minimum(v_new, vmax, out=v_new)
+        limited = v_new != v_lin
         if self._cushioned.size:                       # MotionBase._cushion (c = 0: none)
             a, c = _take(self._amax, r, 1), _take(self._cushion, r, 1)
-            room_hi, room_lo = np.maximum(hi - L, 0.0), np.maximum(L - lo, 0.0)
-            v_up = np.where(room_hi < c, np.sqrt(2.0 * a * room_hi), np.inf)
-            v_dn = np.where(room_lo < c, np.sqrt(2.0 * a * room_lo), np.inf)
-            v_new = np.clip(v_new, -v_dn, v_up)
+            room_hi, room_lo = hi - L, L - lo
+            in_hi, in_lo = room_hi < c, room_lo < c
+            v_up = np.where(in_hi, stop_rate(a, dt, room_hi - 0.5 * v * dt), np.inf)
+            v_dn = np.where(in_lo, stop_rate(a, dt, room_lo + 0.5 * v * dt), np.inf)
+            speed = np.abs(v_new)
+            stop = braking_distance(speed, a, dt) + 0.5 * speed * dt
+            late = ((in_hi & (v_new > 0) & (hi - L_lin < stop))
+                    | (in_lo & (v_new < 0) & (L_lin - lo < stop)))
+            v_out = np.clip(v_new, -v_dn, v_up)
+            limited |= late | (v_out != v_new)
+            v_new = v_out
         # L + 0.5 (v + v_new) dt, the same float as (v + v_new) (0.5 dt): halving is exact
-        L_new = np.where(v_new != v_lin, L + (v + v_new) * (0.5 * dt), L_lin)
+        L_new = np.where(limited, L + (v + v_new) * (0.5 * dt), L_lin)
         L_end = np.minimum(np.maximum(L_new, lo), hi)  # the hard end stop
         return L_end, np.where(L_end != L_new, 0.0, v_new)
 

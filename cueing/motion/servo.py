@@ -26,6 +26,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..platform.actuators import ServoParams     # the one servo description
 from ..validation import check_lengths
+from .limiter import braking_distance, stop_rate
 
 __all__ = ["ServoParams", "MotionBase", "Potentiometers"]
 
@@ -112,24 +113,40 @@ class MotionBase:
         L, v = S
         v_new = np.clip(S_lin[1], v - self._dv_max, v + self._dv_max)
         v_new = np.clip(v_new, -p.velocity_limit, p.velocity_limit)
-        if p.cushion > 0.0:
-            v_new = self._cushion(L, v_new)
         limited = v_new != S_lin[1]
+        if p.cushion > 0.0:
+            v_new, limited = self._cushion(L, v, v_new, S_lin[0], limited)
         L_new = np.where(limited, L + 0.5 * (v + v_new) * self.dt, S_lin[0])
         hit = (L_new < self._lo) | (L_new > self._hi)
         L_new = np.clip(L_new, self._lo, self._hi)               # hard end stop
         v_new = np.where(hit, 0.0, v_new)
         return np.vstack([L_new, v_new])
 
-    def _cushion(self, L, v):
-        """Limit the speed towards an end inside the cushion: v^2 <= 2 a (distance)."""
-        p = self.params
+    def _cushion(self, L, v, v_new, L_lin, limited):
+        """The end-stop cushion: rates ``v_new`` (6,) m/s at the end of the frame, from the
+        lengths ``L`` and rates ``v`` at its start, for the legs inside it (room ``r`` to an
+        end below ``cushion``), and which legs are integrated as limited.
+
+        After the frame (trapezoidal, ``r' = r - (v + v') dt / 2``) a leg in the cushion can
+        still stop before the end braking at ``acceleration_limit`` ``a`` by ``a dt`` a
+        frame: ``r' >= braking_distance(v') + v' dt / 2`` (the interpolation of
+        ``v'^2 / (2 a)`` between the rates ``k a dt``, so ``v'^2 <= 2 a r'``).  The largest
+        such ``v'`` is :func:`cueing.motion.limiter.stop_rate` of ``r - v dt / 2``: held
+        there the rate falls by ``a dt`` a frame and the leg comes to rest exactly at the
+        end.  A linear step (``L_lin``) that ends where the leg could not stop is taken
+        trapezoidally too."""
+        p, dt = self.params, self.dt
         a = p.acceleration_limit
-        room_hi = np.maximum(self._hi - L, 0.0)
-        room_lo = np.maximum(L - self._lo, 0.0)
-        v_up = np.where(room_hi < p.cushion, np.sqrt(2.0 * a * room_hi), np.inf)
-        v_dn = np.where(room_lo < p.cushion, np.sqrt(2.0 * a * room_lo), np.inf)
-        return np.clip(v, -v_dn, v_up)
+        room_hi, room_lo = self._hi - L, L - self._lo
+        in_hi, in_lo = room_hi < p.cushion, room_lo < p.cushion
+        v_up = np.where(in_hi, stop_rate(a, dt, room_hi - 0.5 * v * dt), np.inf)
+        v_dn = np.where(in_lo, stop_rate(a, dt, room_lo + 0.5 * v * dt), np.inf)
+        speed = np.abs(v_new)
+        stop = braking_distance(speed, a, dt) + 0.5 * speed * dt
+        late = ((in_hi & (v_new > 0) & (self._hi - L_lin < stop))
+                | (in_lo & (v_new < 0) & (L_lin - self._lo < stop)))
+        v_out = np.clip(v_new, -v_dn, v_up)
+        return v_out, limited | late | (v_out != v_new)
 
     def run(self, commands) -> np.ndarray:
         """Step through commanded lengths (N, 6) -> actual lengths (N, 6)."""
