@@ -16,6 +16,7 @@ keys that only act in a state the short run does not reach are walked in one (CO
 
 from __future__ import annotations
 
+import copy
 import functools
 import math
 from typing import Literal, get_args, get_origin
@@ -41,53 +42,73 @@ SEGMENTS = {"duration": 2.0, "frame": "attitude", "channels": {
     "r": [{"kind": "sine", "start": 0.1, "duration": 1.0, "amplitude_deg": 10.0, "period": 1.0},
           {"kind": "hold", "start": 1.0, "duration": 1.0, "amplitude_deg": 20.0, "rise": 0.2}]}}
 
-#: Washout parameters the walk starts from (a small horizon keeps the MPC's runs short; the
-#: wall-clock deadline far away, in case a run path is in real time).
-START = {"mpc": {"horizon": 0.5, "knots": 5, "deadline_ms": 1e4}}
+#: Profiles of the CONTEXT runs: a start at a sustained surge (a trim tilt) and doublets on
+#: every axis (plans that leave the stroke, the limiter's stops reached at speed).
+TILTED = {"duration": 2.0, "frame": "attitude", "channels": {
+    "fx": [{"kind": "hold", "start": 0.0, "duration": 2.0, "amplitude": 3.0, "rise": 0.0}]}}
+STROKE = {"duration": 4.0, "frame": "attitude", "channels": {
+    "fx": [{"kind": "doublet", "start": 0.1, "duration": 3.0, "amplitude": 8.0, "rise": 0.05}],
+    "fy": [{"kind": "doublet", "start": 0.3, "duration": 3.0, "amplitude": 8.0, "rise": 0.05}],
+    "fz": [{"kind": "doublet", "start": 0.1, "duration": 3.0, "amplitude": 8.0, "rise": 0.05}],
+    "p": [{"kind": "doublet", "start": 0.2, "duration": 2.0, "amplitude_deg": 40.0, "rise": 0.05}],
+    "q": [{"kind": "doublet", "start": 0.5, "duration": 2.0, "amplitude_deg": 40.0, "rise": 0.05}],
+    "r": [{"kind": "doublet", "start": 0.4, "duration": 2.0, "amplitude_deg": 40.0,
+           "rise": 0.05}]}}
+PROFILES = {"walk": SEGMENTS, "tilted": TILTED, "stroke": STROKE}
+
+#: Washout parameters the walk starts from (a small horizon keeps the MPC's runs short).
+START = {"mpc": {"horizon": 0.5, "knots": 5}}
 
 #: Run-config sections walked besides the washout's, with the run-config keys they need.
 SECTIONS = ("limiter", "servo", "sensors", "inverse", "pilot")
 RUN_START = {"sensors": {"noise_std": 1e-4, "quantum": 1e-5}}   # so that seed acts
 RUN_WASHOUT = "adaptive"        # of the four, the one that drives the legs nearest the ends
 
-#: Keys that act only in a state the walk's short run does not reach, with the washout
-#: parameters (merged over START) under which they are walked.
-CONTEXT = {("adaptive", ("yaw", "q", "low")): {"yaw": {"W_a": 50.0}}}   # the yaw gain falls
+_NO_STROKE_MARGIN = {"stroke_margin": 0.0, "stroke_margin_far": 0.0}
+
+#: Keys that act only in a state the walk's short run does not reach, walked in one: the
+#: washout parameters (merged over START), run-config sections (merged over RUN_START), the
+#: profile (PROFILES) and, for a run-config key, the washout type.
+CONTEXT = {
+    ("adaptive", ("yaw", "q", "low")): {"washout": {"yaw": {"W_a": 50.0}}},  # the gain falls
+    # long blocks at no margin: plans whose true lengths leave the stroke, relinearised
+    ("mpc", ("max_iterations",)): {"profile": "stroke", "washout": {
+        **_NO_STROKE_MARGIN, "horizon": 2.0, "knots": 3}},
+    # a trim tilt the margins cannot hold over the horizon: no QP is feasible, no plan was
+    # ever solved, every frame brakes towards neutral
+    ("mpc", ("brake_time",)): {"profile": "tilted", "washout": {
+        "stroke_margin": 0.3, "stroke_margin_far": 0.3}},
+    # the servo overshoots the limiter's stop (10 mm at full speed) past a 5 mm margin
+    ("run", ("servo", "cushion")): {"profile": "stroke", "type": "mpc", "washout": {
+        **_NO_STROKE_MARGIN, "weight_pose": [0.0] * 6, "weight_velocity": [0.0] * 6,
+        "weight_cue_w": [1e5] * 3, "weight_w": [1e5] * 3},
+        "run": {"limiter": {"margin": 0.005}}}}
 
 #: Keys that are labels, not parameters: recorded in the run's config.yaml, no effect.
 LABELS = {("classical", ("source",)): "the parameter set's citation"}
 
 #: Known gaps, strict xfail naming the issue: a gap that closes fails here until removed.
-KNOWN = {("mpc", ("deadline_ms",)): "issue 21 items 3-4: a wall-clock deadline, used only "
-                                    "in real time (cueing live, cueing bench); an offline "
-                                    "run accepts it and ignores it",
-         ("run", ("servo", "cushion")): "issue 21 item 4: the limiter, always in the loop, "
-                                        "brakes within the cushion's v^2 <= 2 a d, so the "
-                                        "cushion never acts on the run path (0.05 m in "
-                                        "turbulence_severe.yaml changes nothing)",
-         ("mpc", ("max_iterations",)): "issue 21 item 4: acts only when a plan's predicted "
-                                       "lengths leave the stroke, which no short run reaches",
-         ("mpc", ("brake_time",)): "issue 21 item 4: acts only in a fallback, which no short "
-                                   "run reaches once the deadline is not wall-clock"}
+KNOWN: dict = {}
 
 
-SEGMENTS_FILE: list = []          # the segment profile's path, written once per module
+PROFILE_FILES: dict = {}          # PROFILES' paths, written once per module
 
 
 @pytest.fixture(scope="module", autouse=True)
 def _segments_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("walk") / "walk.yaml"
-    path.write_text(yaml.safe_dump(SEGMENTS))
-    SEGMENTS_FILE[:] = [str(path)]
+    folder = tmp_path_factory.mktemp("walk")
+    for name, profile in PROFILES.items():
+        (folder / f"{name}.yaml").write_text(yaml.safe_dump(profile))
+        PROFILE_FILES[name] = str(folder / f"{name}.yaml")
     yield
     _base.cache_clear()
 
 
-def _config(kind, params, run=None) -> dict:
+def _config(kind, params, run=None, profile="walk") -> dict:
     """A run config of the walk: washout ``kind`` with ``params``, the sections ``run``."""
-    data = {"name": "walk", "dt": 0.04, "aircraft": {"segments": SEGMENTS_FILE[0]},
+    data = {"name": "walk", "dt": 0.04, "aircraft": {"segments": PROFILE_FILES[profile]},
             "washout": {"type": kind, "params": params}, "output": {"plots": False}}
-    for section, values in {**RUN_START, **(run or {})}.items():
+    for section, values in merged(RUN_START, run or {}).items():
         data[section] = dict(values)
     return data
 
@@ -146,6 +167,21 @@ def _with(data: dict, path, value) -> dict:
     return data
 
 
+def _given(kind, params: dict, path, value) -> dict:
+    """The washout parameters ``params`` with the one key ``path`` given as well (a vector
+    element: the whole vector, the model's other elements): what a run file gives."""
+    if isinstance(path[-1], int):
+        full = washout_params(kind, params).model_dump(mode="python")
+        path, value = path[:-1], _with({"v": list(_get(full, path[:-1]))}, ("v", path[-1]),
+                                       value)["v"]
+    out = copy.deepcopy(params)
+    node = out
+    for key in path[:-1]:
+        node = node.setdefault(key, {})
+    node[path[-1]] = value
+    return out
+
+
 def _get(data, path):
     for key in path:
         data = data[key]
@@ -167,15 +203,20 @@ def _outcome(cfg_data):
     return table, repr(summary)
 
 
-def _start(kind, path=None) -> dict:
-    """The washout parameters a key is walked from (START, its CONTEXT), all spelled out."""
-    extra = merged(START.get(kind, {}), CONTEXT.get((kind, path), {}))
-    return washout_params(kind, extra).model_dump(mode="python")
+def _context(kind, path=None):
+    """``(washout type, parameters, run sections, profile)`` a key is walked from: START,
+    RUN_START and the key's CONTEXT; the parameters only those given (as a run file gives
+    them: a key that acts only in real time is refused when given)."""
+    ctx = CONTEXT.get((kind, path), {})
+    washout = ctx.get("type", RUN_WASHOUT if kind == "run" else kind)
+    return (washout, merged(START.get(washout, {}), ctx.get("washout", {})),
+            ctx.get("run", {}), ctx.get("profile", "walk"))
 
 
 @functools.lru_cache(maxsize=None)
 def _base(kind, path=None):
-    return _outcome(_config(kind, _start(kind, path)))
+    washout, params, run, profile = _context(kind, path)
+    return _outcome(_config(washout, params, run, profile))
 
 
 def _changed(a, b) -> bool:
@@ -236,21 +277,25 @@ def test_every_washout_key_changes_the_run_or_is_refused(kind, path, field, valu
     ctx = path if (kind, path) in CONTEXT else None
     base = _base(kind, ctx)
     assert not isinstance(base, ConfigError), base
+    _, params, run, profile = _context(kind, ctx)
     _check(path, _candidates(field, value),
-           lambda v: _outcome(_config(kind, _with(_start(kind, ctx), path, v))), base,
+           lambda v: _outcome(_config(kind, _given(kind, params, path, v), run, profile)), base,
            prefix="washout.params.")
 
 
 @pytest.mark.parametrize("path, field, value", list(_run_cases()))
 def test_every_run_config_key_of_the_motion_blocks_changes_the_run_or_is_refused(
         path, field, value):
-    base = _base(RUN_WASHOUT)
+    ctx = path if ("run", path) in CONTEXT else None
+    base = _base("run", ctx)
     assert not isinstance(base, ConfigError), base
-    sections = RunConfig().model_dump(mode="python", include=set(SECTIONS))
+    washout, params, run, profile = _context("run", ctx)
+    sections = merged(merged(RunConfig().model_dump(mode="python", include=set(SECTIONS)),
+                             RUN_START), run)
 
     def outcome_of(v):
-        run = _with(merged(sections, RUN_START), path, v)
-        return _outcome(_config(RUN_WASHOUT, _start(RUN_WASHOUT), run))
+        return _outcome(_config(washout, params, _with(copy.deepcopy(sections), path, v),
+                                profile))
 
     _check(path, _candidates(field, value), outcome_of, base)
 

@@ -17,4 +17,6 @@ washout:
 limiter:
   margin: 0.02
 servo:
+  # a safety net on the actual legs (docs/servo.md): the servo overshoots the limiter's stop
+  # by about 10 mm, inside the 0.02 m margin, so on this run it never acts (closest 10.4 mm)
   cushion: 0.05

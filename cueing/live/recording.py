@@ -70,9 +70,12 @@ def live_result(session):
 
 
 def replay_config(cfg, platform, cues_file: str = RECORDED_CUES) -> dict:
-    """The resolved run config with the recorded cues as its aircraft and no live section."""
+    """The resolved run config with the recorded cues as its aircraft, no live section and
+    no washout key that acts only in real time (an offline run refuses them)."""
     data = resolved_config(cfg, platform)
     data.pop("live", None)
+    for key in getattr(type(cfg.washout_params), "REALTIME_ONLY", {}):
+        data["washout"]["params"].pop(key, None)     # offline: no clock (check_offline)
     data["name"] = f"{cfg.name}_replay"
     data["duration"] = None
     data["aircraft"] = {"replay": {"path": cues_file}}

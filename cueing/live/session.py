@@ -110,9 +110,7 @@ class LiveSession:
         self.live = cfg.live or LiveConfig()
         self.dt = cfg.dt
         self.platform = build_platform(cfg)
-        self.loop = build_loop(cfg, self.platform)
-        if hasattr(self.loop.washout, "realtime"):      # live: the MPC's deadline counts
-            self.loop.washout.realtime = True
+        self.loop = build_loop(cfg, self.platform, realtime=True)   # the deadline counts
         servo = servo_params(cfg, self.platform)
         self.vmax, self.amax = servo.velocity_limit, servo.acceleration_limit
         trim = self.loop.start(F_REST, W_REST)

@@ -71,7 +71,8 @@ class ServoParams:
     cushion : float
         Length of the end-stop cushion at each end of the stroke, m (0: none).  Inside it an
         actuator moving towards the end is slowed so it can stop before the end at
-        ``acceleration_limit``.
+        ``acceleration_limit``, frame-exactly (:meth:`cueing.motion.servo.MotionBase._cushion`):
+        it acts on the actual leg, when the servo overshoots the limiter's stop.
     feedforward : bool
         Velocity feed-forward of the command rate (default True).
     """

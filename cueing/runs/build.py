@@ -20,8 +20,8 @@ from ..platform import InverseTransformation, Platform
 from ..washout import build_washout
 from .config import RunConfig
 
-__all__ = ["build_platform", "build_cues", "fit_duration", "build_loop", "servo_params",
-           "resolved_config"]
+__all__ = ["build_platform", "build_cues", "fit_duration", "build_loop", "check_offline",
+           "servo_params", "resolved_config"]
 
 
 def build_platform(cfg: RunConfig) -> Platform:
@@ -115,17 +115,44 @@ def resolved_config(cfg: RunConfig, platform: Platform) -> dict:
     params = cfg.washout_params
     w = data["washout"]
     w["parameter_set"] = w["parameter_set"] or getattr(params, "name", None)
-    w["params"] = params.model_dump(mode="json")
+    unset = set(_realtime_only(params)) - set(cfg.washout.params)   # defaults, real time only
+    w["params"] = params.model_dump(mode="json", exclude=unset)
     servo = servo_params(cfg, platform)
     data["servo"]["velocity_limit"] = servo.velocity_limit
     data["servo"]["acceleration_limit"] = servo.acceleration_limit
     return data
 
 
-def build_loop(cfg: RunConfig, platform: Platform) -> Figure6Loop:
-    """Washout, limiter, servo, sensors and inverse as the config says."""
+def _realtime_only(params) -> dict:
+    """``{key: why}`` of the washout parameters that act only in real time
+    (``REALTIME_ONLY`` of the parameter model, e.g. :class:`cueing.washout.mpc.MPCParams`)."""
+    return dict(getattr(type(params), "REALTIME_ONLY", {}))
+
+
+def check_offline(cfg: RunConfig) -> None:
+    """Refuse a washout key that acts only in real time when the config gives it to an
+    offline run (``cueing run``, sweeps, batches): accepted, it would do nothing.  Only a
+    value the config's ``washout.params`` gives (the merged model holds every key)."""
+    for key, why in _realtime_only(cfg.washout_params).items():
+        if key in cfg.washout.params:
+            value = cfg.washout.params[key]
+            raise ConfigError(f"found {value!r}; {why}: remove it from an offline run (cueing "
+                              "live accepts it)", file=cfg.source, key=f"washout.params.{key}",
+                              value=value)
+
+
+def build_loop(cfg: RunConfig, platform: Platform, realtime: bool = False) -> Figure6Loop:
+    """Washout, limiter, servo, sensors and inverse as the config says.
+
+    ``realtime`` (``cueing live``): the washout's wall-clock deadline counts
+    (``MPCWashout.realtime``); offline (the default) a key that acts only in real time is
+    refused (:func:`check_offline`)."""
     dt = cfg.dt
+    if not realtime:
+        check_offline(cfg)
     washout = build_washout(cfg.washout.type, dt, cfg.washout_params, platform)
+    if realtime and hasattr(washout, "realtime"):       # live: the MPC's deadline counts
+        washout.realtime = True
     params = servo_params(cfg, platform)
     if hasattr(washout, "set_servo"):           # the MPC plans for what this servo tracks
         washout.set_servo(params)

@@ -49,7 +49,9 @@ class ServoConfig(Model):
     acceleration_limit: Number(0.0, 1000.0, lo_open=True, optional=True,
                                description="actuator acceleration limit, m/s^2; null: "
                                            "derived") = None
-    cushion: Number(0.0, 1.0, description="end-stop cushion length, m") = 0.0
+    cushion: Number(0.0, 1.0, description="end-stop cushion length at each end, m: inside "
+                    "it a leg moving towards the end is slowed so that it stops before the "
+                    "end (docs/servo.md); 0: none") = 0.0
 
 
 class SensorsConfig(Model):

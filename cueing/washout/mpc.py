@@ -87,9 +87,11 @@ class MPCWashout:
     realtime : bool
         False (the default, every offline run): the step is a function of its inputs,
         the SQP iterations counted by ``max_iterations`` alone and ``deadline_ms`` unused,
-        so a run gives the same record on any machine under any load.  True (``cueing
-        live``, ``cueing bench mpc``): the wall clock may cut the extra iterations short
-        and a step past ``deadline_ms`` falls back (counted as ``late``).
+        so a run gives the same record on any machine under any load (a run config that
+        gives ``deadline_ms`` to an offline run is refused,
+        :func:`cueing.runs.build.check_offline`).  True (``cueing live``, ``cueing bench
+        mpc``): the wall clock may cut the extra iterations short and a step past
+        ``deadline_ms`` falls back (counted as ``late``).
     """
 
     signals: ClassVar[dict[str, tuple[str, ...]]] = {

@@ -3,10 +3,10 @@
 In order of preference:
 
 1. the *shifted previous plan*: the last successfully solved plan continued exactly (its
-   input at the current time since that solve; it ends at rest), if its true lengths
-   (eq. 3) at every remaining frame up to its end, simulated exactly from the current
-   state, lie inside the stroke less half the margin.  Executed open loop, it then stays
-   inside to the end and stops there;
+   input at the current time since that solve; it ends at rest), if there is one and its
+   true lengths (eq. 3) at every remaining frame up to its end, simulated exactly from the
+   current state, lie inside the stroke less half the margin.  Executed open loop, it then
+   stays inside to the end and stops there;
 2. a *braking path towards neutral*: per axis the acceleration that drives the velocity at
    once towards a slow return velocity ``v_ref = clip(-p / brake_time, +-5 %`` of the
    Table I rate), i.e. maximal braking first, clipped to the Table I accelerations (less
@@ -40,8 +40,6 @@ class Fallback:
     def _remaining(self):
         """The last solved plan's inputs (M, 6) frame by frame from now to its end."""
         w = self.w
-        if w._solved is None:
-            return np.zeros((1, 6))
         U, k0 = w._solved
         s = (w._k - k0) * w.dt
         times = s + (np.arange(max(1, round((w.grid.tau[-1] - s) / w.dt))) + 0.5) * w.dt
@@ -52,8 +50,11 @@ class Fallback:
         return out
 
     def _shifted(self, p0, v0, U_bar):
-        """The exact continuation of the last plan, if it stays inside; else None."""
+        """The exact continuation of the last plan, if there is one and it stays inside;
+        else None (no plan solved yet: nothing to continue, the braking path)."""
         w = self.w
+        if w._solved is None:
+            return None
         dt = w.dt
         u = self._remaining()
         v = v0 + dt * np.cumsum(u, axis=0)

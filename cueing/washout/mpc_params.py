@@ -7,7 +7,7 @@ integrates over time, each block weighted by its duration).  See ``docs/mpc.md``
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -26,6 +26,12 @@ class MPCParams(BaseModel):
     """Parameters of :class:`cueing.washout.mpc.MPCWashout` (SI units)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
+
+    #: Keys that act only in real time, with why an offline run refuses them when given
+    #: (:func:`cueing.runs.build.build_loop`; ``cueing live`` accepts them).
+    REALTIME_ONLY: ClassVar[dict[str, str]] = {"deadline_ms": (
+        "acts only in real time (cueing live, cueing bench mpc); an offline run never looks "
+        "at the clock and counts its budget in iterations (max_iterations)")}
 
     horizon: float = Field(2.4, ge=0.2, le=10.0, description=(
         "prediction horizon, s (the sum of the block durations)"))
@@ -67,8 +73,8 @@ class MPCParams(BaseModel):
     deadline_ms: float = Field(8.0, gt=0.0, le=1e4, description=(
         "in real time (cueing live, cueing bench mpc) a solve taking longer than this (ms, "
         "the whole step) is discarded and counted as late, and the fallback plan is "
-        "executed; offline runs never look at the clock, so their records do not depend on "
-        "the machine's speed or load"))
+        "executed; offline runs never look at the clock (their records do not depend on "
+        "the machine's speed or load) and refuse the key when a run config gives it"))
     preview: bool = Field(False, description=(
         "use the oracle preview of set_preview over the horizon (offline profiles); "
         "False holds the current cue constant over the horizon"))
