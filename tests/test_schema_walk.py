@@ -335,3 +335,27 @@ def test_one_key_given_leaves_every_other_key_at_its_default(kind):
             tried += 1
             break
     assert tried > 10
+
+
+def test_a_key_that_acts_only_in_real_time_is_refused_offline_and_accepted_live():
+    """``deadline_ms`` given to an offline run is a ConfigError naming it, the value and why;
+    the live loop (``realtime=True``, what ``cueing live`` builds) takes it and counts it; a
+    config that does not give it runs, and neither its resolved ``config.yaml`` nor a live
+    session's replay config gives it (both rerun offline)."""
+    from cueing.live.recording import replay_config
+    from cueing.runs.build import build_loop, build_platform, resolved_config
+
+    cfg = config_from_dict(_config("mpc", {**START["mpc"], "deadline_ms": 5.0}))
+    platform = build_platform(cfg)
+    with pytest.raises(ConfigError, match=r"washout\.params\.deadline_ms: found 5\.0; acts "
+                                          r"only in real time .*max_iterations"):
+        build_loop(cfg, platform)
+    live = build_loop(cfg, platform, realtime=True)
+    assert live.washout.realtime and live.washout.params.deadline_ms == 5.0
+    assert "deadline_ms" not in replay_config(cfg, platform)["washout"]["params"]
+    plain = config_from_dict(_config("mpc", START["mpc"]))
+    assert not build_loop(plain, platform).washout.realtime
+    resolved = resolved_config(plain, platform)
+    assert "deadline_ms" not in resolved["washout"]["params"]
+    assert resolved["washout"]["params"]["max_iterations"] == 2        # the rest spelled out
+    build_loop(config_from_dict(resolved), platform)                    # reruns offline
