@@ -265,3 +265,32 @@ def test_one_servo_description(langley):
     assert actuator_limits(bare) == _leg_limits(bare) == (
         default.velocity_limit, default.acceleration_limit) == (0.64, 8.2)
     assert ServoParams.for_platform(bare) == default
+
+
+def test_the_cushion_stops_every_leg_before_the_end_whatever_the_servo(langley):
+    """Random commands about the upper end through random servos (bandwidth, damping, delay,
+    acceleration limit; seeded): every leg that starts a frame inside the cushion ends it
+    where it can still stop before the end, ``room' >= braking_distance(v') + v' dt / 2``
+    (to 1e-12 m), also when the servo's own linear step, not limited, would end too close
+    (that step is then integrated as limited: without it a leg needed 1.7x its room)."""
+    lo, hi = langley.length_limits
+    worst, n = -np.inf, 0
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        p = ServoParams(natural_frequency_hz=rng.uniform(1, 10), damping=rng.uniform(0.3, 1.2),
+                        delay=rng.uniform(0, 0.02), cushion=0.1, velocity_limit=0.6,
+                        acceleration_limit=rng.uniform(2, 10))
+        base = MotionBase(langley, DT, p)
+        k = np.arange(600)[:, None]
+        cmd = (hi - 0.15 + np.cumsum(rng.normal(0, 0.01, (600, 6)), axis=0)
+               + 0.15 * np.sin(k * DT * rng.uniform(0.5, 3, 6)))
+        for c in cmd:
+            start = hi - base.length
+            base.step(c)
+            room, v = hi - base.length, base.velocity
+            m = (start < p.cushion) & (v > 0)
+            need = braking_distance(v[m], p.acceleration_limit, DT) + 0.5 * v[m] * DT
+            worst = max(worst, (need - room[m]).max(initial=-np.inf))
+            n += int(m.sum())
+    assert n > 1000 and worst <= 1e-12
+    assert base.length.max() <= hi

@@ -157,14 +157,14 @@ servo:
   mutants:
   - id: servo-01
     file: cueing/motion/servo.py
-    bug: 'cushion: v^2 <= a d in place of v^2 <= 2 a d (upper end)'
-    original: np.sqrt(2.0 * a * room_hi)
-    replacement: np.sqrt(a * room_hi)
+    bug: 'cushion: v^2 <= 2 a d with d at the frame''s start, one frame late (upper end)'
+    original: stop_rate(a, dt, room_hi - 0.5 * v * dt)
+    replacement: np.sqrt(2.0 * a * np.maximum(room_hi, 0.0))
   - id: servo-02
     file: cueing/motion/servo.py
-    bug: 'cushion: v^2 <= a d in place of v^2 <= 2 a d (lower end)'
-    original: np.sqrt(2.0 * a * room_lo)
-    replacement: np.sqrt(a * room_lo)
+    bug: 'cushion: the frame''s own travel not counted (lower end)'
+    original: room_lo + 0.5 * v * dt
+    replacement: room_lo
   - id: servo-03
     file: cueing/motion/servo.py
     bug: 'limited step: Euler in place of the trapezoid'
@@ -213,8 +213,13 @@ servo:
   - id: servo-12
     file: cueing/motion/servo.py
     bug: lower cushion from the room to the upper end (copy-paste)
-    original: np.where(room_lo < p.cushion, np.sqrt(2.0 * a * room_lo), np.inf)
-    replacement: np.where(room_lo < p.cushion, np.sqrt(2.0 * a * room_hi), np.inf)
+    original: np.where(in_lo, stop_rate(a, dt, room_lo + 0.5 * v * dt), np.inf)
+    replacement: np.where(in_lo, stop_rate(a, dt, room_hi + 0.5 * v * dt), np.inf)
+  - id: servo-13
+    file: cueing/motion/servo.py
+    bug: 'cushion: a linear step that ends where the leg cannot stop is kept'
+    original: return v_out, limited | late | (v_out != v_new)
+    replacement: return v_out, limited | (v_out != v_new)
 washout:
   tests:
   - tests/test_classical_washout.py
