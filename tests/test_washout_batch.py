@@ -1,6 +1,7 @@
 """Each washout's batch form, named in its registry entry beside the washout: the optimal
-(LQ) washout's batch equals its per-case loop runs; a washout without one runs per case and
-says why (the sweep's fallback column and summary); an entry must give one or the other."""
+(LQ) washout's batch equals its per-case loop runs (the adaptive one's:
+``tests/test_adaptive_batch.py``); a washout without one (the MPC) runs per case and says why
+(the sweep's fallback column and summary); an entry must give one or the other."""
 
 import numpy as np
 import pytest
@@ -61,12 +62,11 @@ def test_simulate_many_batches_optimal_cases():
 
 
 def test_a_washout_without_a_batch_form_runs_per_case_and_says_why():
-    cfgs = [config_from_dict({"duration": 1.0, "washout": {"type": "adaptive"}})
-            for _ in range(2)]
+    cfgs = [config_from_dict({"duration": 0.5, "washout": {"type": "mpc"}}) for _ in range(2)]
     outcomes = simulate_many(cfgs)
     assert not any(o.batched for o in outcomes)
-    assert all(o.fallback == "the adaptive washout runs per case: "
-               + WASHOUTS["adaptive"].per_case for o in outcomes)
+    assert all(o.fallback == "the mpc washout runs per case: " + WASHOUTS["mpc"].per_case
+               for o in outcomes)
     assert "nonlinear program" in batch_reason([prepare(config_from_dict(
         {"duration": 0.1, "washout": {"type": "mpc"}}))[3].washout] * 2)
 
@@ -81,7 +81,8 @@ def test_every_entry_has_a_batch_form_beside_it_or_says_why_not():
         assert entry.batch.__module__.startswith(entry.cls.__module__ + "_"), (
             name, entry.batch.__module__)
         assert entry.batch.signals == entry.cls.signals, name
-    assert {n for n, e in WASHOUTS.items() if e.batch} == {"classical", "optimal"}
+    assert {n for n, e in WASHOUTS.items() if e.batch} == {"classical", "optimal", "adaptive"}
+    assert [n for n, e in WASHOUTS.items() if e.batch is None] == ["mpc"]
     with pytest.raises(TypeError, match=r"give a batch form or, without one, per_case"):
         WashoutEntry(ClassicalWashout, object)          # the test of the test: neither
     with pytest.raises(TypeError, match=r"give a batch form or, without one, per_case"):

@@ -145,7 +145,15 @@ def _gain_update(g, spec, grad, recovery, dt):
 
 
 class _Channel:
-    """One channel: optional translation (x, x'), optional rotation theta, gains, gradient."""
+    """One channel: optional translation (x, x'), optional rotation theta, gains, gradient.
+
+    Written once for a case and for a batch: every state, gain and parameter is a float
+    here and a (B,) array in :class:`cueing.washout.adaptive_batch._BatchChannel`, which
+    overrides only the value-dependent branches (:meth:`_tilt`, :meth:`_tilt_drate`,
+    :meth:`_advance_tilt`, :attr:`_update`) with their elementwise forms.
+    """
+
+    _update = staticmethod(_gain_update)      # one gain's adaptation step
 
     def __init__(self, dt, tr, rot, sign, g, recovery):
         self.dt, self.sign, self.g, self.rec = dt, sign, g, recovery
@@ -220,12 +228,15 @@ class _Channel:
         if rot is not None:
             ew = w - rate
             J += 0.5 * rot.W_theta * ew * ew + 0.5 * rot.W_a * self.th ** 2
-            drate = (w - rot.c * self.sig[0],
-                     0.0 if self._sat else sg * f - rot.c * self.sig[1])
+            drate = (w - rot.c * self.sig[0], self._tilt_drate(f) if sg else 0.0)
             for j in range(2 if sg else 1):
                 grad.append(-ef * sg * self.g * self.sig[j] * (tr is not None)
                             - rot.W_theta * ew * drate[j] + rot.W_a * self.th * self.sig[j])
         return J, grad
+
+    def _tilt_drate(self, f):
+        """``d th_k' / dk`` of this frame: ``s f - c sigma``, 0 while the tilt saturates."""
+        return 0.0 if self._sat else self.sign * f - self.rot.c * self.sig[1]
 
     def advance(self, f, w):
         """One frame: outputs, cost, gradient, then gain update and state propagation."""
@@ -233,8 +244,8 @@ class _Channel:
         self.J, self.grad = self.cost_and_gradient(f, w, acc, rate, f_s)
         pose = (self.x[0], self.th)
         vel = (self.x[1], rate)
-        gains = list(self.gains)
-        self.gains = [_gain_update(g, spec, gr, self.rec, self.dt)
+        gains, update = list(self.gains), self._update
+        self.gains = [update(g, spec, gr, self.rec, self.dt)
                       for g, spec, gr in zip(gains, self.specs, self.grad)]
         if self.tr is not None:                           # exact ZOH, gains of this frame
             P, Gm, u = self.Phi, self.Gam, gains[0] * f
@@ -251,21 +262,59 @@ class _Channel:
         """Exact ZOH for th_q and the unsaturated tilt; the saturated tilt moves at its
         limit (its sensitivity then holds: d th_k' / dk = 0)."""
         i = 0 if self.tr is None else 1
-        a, b, rot = self.a, self.b, self.rot
+        a, b = self.a, self.b
         self.th_q = a * self.th_q + b * gains[i] * w
         self.sig[0] = a * self.sig[0] + b * w
-        if not self.sign:
-            return
+        if self.sign:
+            self._advance_tilt(f, gains[i + 1])
+
+    def _advance_tilt(self, f, k):
+        """The tilt th_k with gain ``k`` of this frame, held within the largest angle."""
+        a, b, lim = self.a, self.b, self.rot.tilt_max_angle
         self.tilt_rate, sat = self._tilt_r, self._sat         # of this frame (outputs)
         if sat:
             self.th_k += self.tilt_rate * self.dt
         else:
-            self.th_k = a * self.th_k + b * self.sign * gains[i + 1] * f
+            self.th_k = a * self.th_k + b * self.sign * k * f
             self.sig[1] = a * self.sig[1] + b * self.sign * f
-        self.th_k = min(max(self.th_k, -rot.tilt_max_angle), rot.tilt_max_angle)
+        self.th_k = min(max(self.th_k, -lim), lim)
 
 
-class AdaptiveWashout:
+class _Frame:
+    """The frame of the four channels, shared by :class:`AdaptiveWashout` (floats) and
+    :class:`cueing.washout.adaptive_batch.AdaptiveBatch` ((B,) rows): it needs
+    ``channels``, the trim cues ``_f0``, ``_w0`` (3 entries each), ``_rate_prev`` and
+    ``dt``."""
+
+    signals = {"gain": ("px", "py", "pz", "ptheta", "pphi", "ppsi", "ktheta", "kphi"),
+               "tilt_rate": ("theta", "phi")}
+
+    @property
+    def gains(self) -> list:
+        """Current gains in the order of ``signals["gain"]``."""
+        c = self.channels
+        sp, sr = c["surge_pitch"].gains, c["sway_roll"].gains
+        return [sp[0], sr[0], c["heave"].gains[0], sp[1], sr[1], c["yaw"].gains[0], sp[2],
+                sr[2]]
+
+    def _advance(self, f, w):
+        """One frame from cues ``f``, ``w`` (3 entries each): pose, velocity, acceleration
+        (6 entries each: x y z m, psi theta phi rad, and their rates)."""
+        df = [f[i] - self._f0[i] for i in range(3)]
+        dw = [w[i] - self._w0[i] for i in range(3)]
+        c = self.channels
+        (x, th), (vx, rth), ax = c["surge_pitch"].advance(df[0], dw[1])
+        (y, ph), (vy, rph), ay = c["sway_roll"].advance(df[1], dw[0])
+        (z, _), (vz, _), az = c["heave"].advance(df[2], 0.0)
+        (_, ps), (_, rps), _ = c["yaw"].advance(0.0, dw[2])
+        rate = [rps, rth, rph]
+        acc = [ax, ay, az, *[(rate[i] - self._rate_prev[i]) / self.dt for i in range(3)]]
+        self._rate_prev = rate
+        self.tilt_rate = [c["surge_pitch"].tilt_rate, c["sway_roll"].tilt_rate]
+        return [x, y, z, ps, th, ph], [vx, vy, vz, *rate], acc
+
+
+class AdaptiveWashout(_Frame):
     """Coordinated adaptive washout; see the module docstring and ``docs/washout.md``.
 
     Parameters
@@ -281,9 +330,6 @@ class AdaptiveWashout:
     ``feedback`` is accepted and checked but not used: the algorithm's platform states are
     its own model's (``docs/washout.md``, Feedback).
     """
-
-    signals = {"gain": ("px", "py", "pz", "ptheta", "pphi", "ppsi", "ktheta", "kphi"),
-               "tilt_rate": ("theta", "phi")}
 
     def __init__(self, dt: float = 1.0 / 60.0, params=None, *, platform=None):
         if not (finite_float(dt) or 0) > 0:
@@ -320,14 +366,6 @@ class AdaptiveWashout:
         zero = np.zeros(6)
         return WashoutOutput(zero, zero.copy(), zero.copy())
 
-    @property
-    def gains(self) -> list:
-        """Current gains in the order of ``signals["gain"]``."""
-        c = self.channels
-        sp, sr = c["surge_pitch"].gains, c["sway_roll"].gains
-        return [sp[0], sr[0], c["heave"].gains[0], sp[1], sr[1], c["yaw"].gains[0], sp[2],
-                sr[2]]
-
     def summary(self) -> dict:
         """The gains at the end of the run, in the order of ``signals["gain"]``."""
         return {"type": "adaptive", "final_gains": dict(zip(self.signals["gain"], self.gains))}
@@ -335,20 +373,6 @@ class AdaptiveWashout:
     def frame_signals(self) -> list:
         """``gain`` (8) then ``tilt_rate`` (2) of the last step."""
         return self.gains + list(self.tilt_rate)
-
-    def _advance(self, f, w):
-        df = [f[i] - self._f0[i] for i in range(3)]
-        dw = [w[i] - self._w0[i] for i in range(3)]
-        c = self.channels
-        (x, th), (vx, rth), ax = c["surge_pitch"].advance(df[0], dw[1])
-        (y, ph), (vy, rph), ay = c["sway_roll"].advance(df[1], dw[0])
-        (z, _), (vz, _), az = c["heave"].advance(df[2], 0.0)
-        (_, ps), (_, rps), _ = c["yaw"].advance(0.0, dw[2])
-        rate = [rps, rth, rph]
-        acc = [ax, ay, az, *[(rate[i] - self._rate_prev[i]) / self.dt for i in range(3)]]
-        self._rate_prev = rate
-        self.tilt_rate = [c["surge_pitch"].tilt_rate, c["sway_roll"].tilt_rate]
-        return [x, y, z, ps, th, ph], [vx, vy, vz, *rate], acc
 
     def step(self, f, w, feedback=None) -> WashoutOutput:
         """One frame: cues f (3,) m/s^2, w (3,) rad/s; ``feedback`` (6,) checked, unused."""

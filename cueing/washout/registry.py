@@ -19,6 +19,7 @@ from pydantic import BaseModel
 from ..configtypes import merged, validate_model
 from ..errors import ConfigError
 from .adaptive import AdaptiveParams, AdaptiveWashout
+from .adaptive_batch import AdaptiveBatch
 from .classical import ClassicalWashout
 from .classical_batch import ClassicalBatch
 from .classical_params import DEFAULT_PARAMETER_SET, PARAMETER_SETS, ClassicalParams
@@ -72,9 +73,7 @@ WASHOUTS: dict[str, WashoutEntry] = {
     "classical": WashoutEntry(ClassicalWashout, ClassicalParams, PARAMETER_SETS,
                               DEFAULT_PARAMETER_SET, batch=ClassicalBatch),
     "optimal": WashoutEntry(OptimalWashout, OptimalParams, batch=OptimalBatch),
-    "adaptive": WashoutEntry(AdaptiveWashout, AdaptiveParams, per_case=(
-        "its gains adapt per case by steepest descent on that case's own cost (state-"
-        "dependent, nonlinear); no batch form written yet")),
+    "adaptive": WashoutEntry(AdaptiveWashout, AdaptiveParams, batch=AdaptiveBatch),
     "mpc": WashoutEntry(MPCWashout, MPCParams, per_case=(
         "each case solves its own nonlinear program every frame (its active set, warm "
         "start, iteration budget and fallbacks are the case's): no common array form")),
