@@ -75,16 +75,20 @@ def cmd_reproduce(args) -> int:
     return 0
 
 
-def cmd_bench(args) -> int:
-    if args.target == "loop":
-        result = bench_loop()
-        print(format_bench_loop(result))
-    else:
-        result = bench_kinematics(_platform(args.platform), n_batch=args.n)
-        print(format_bench(result))
+def _print_bench(text: str, result: dict, args) -> int:
+    """A benchmark's table, then (``--json``) its result as one JSON line; exit code 0."""
+    print(text)
     if args.json:
         print(json.dumps(result))
     return 0
+
+
+def cmd_bench(args) -> int:
+    if args.target == "loop":
+        result = bench_loop()
+        return _print_bench(format_bench_loop(result), result, args)
+    result = bench_kinematics(_platform(args.platform), n_batch=args.n)
+    return _print_bench(format_bench(result), result, args)
 
 
 def _exit_code(result) -> int:
@@ -211,22 +215,15 @@ def cmd_bench_sweep(args) -> int:
     from .bench.sweep import bench_sweep, format_bench_sweep
 
     result = bench_sweep(cases=args.cases, seconds=60.0 if args.seconds is None else args.seconds,
-                         batch=args.batch,
-                         serial=args.serial)
-    print(format_bench_sweep(result))
-    if args.json:
-        print(json.dumps(result))
-    return 0
+                         batch=args.batch, serial=args.serial, washout=args.washout)
+    return _print_bench(format_bench_sweep(result), result, args)
 
 
 def cmd_bench_mpc(args) -> int:
     from .bench.mpc import bench_mpc, format_bench_mpc
 
     result = bench_mpc(paced=not args.back_to_back)
-    print(format_bench_mpc(result))
-    if args.json:
-        print(json.dumps(result))
-    return 0
+    return _print_bench(format_bench_mpc(result), result, args)
 
 
 def cmd_bench_live(args) -> int:
@@ -234,10 +231,7 @@ def cmd_bench_live(args) -> int:
 
     result = bench_live(seconds=20.0 if args.seconds is None else args.seconds,
                         rounds=args.rounds)
-    print(format_bench_live(result))
-    if args.json:
-        print(json.dumps(result))
-    return 0
+    return _print_bench(format_bench_live(result), result, args)
 
 
 def _bench(args) -> int:
@@ -305,6 +299,8 @@ def _add_live_and_bench_parsers(sub):
                        help="live: rounds of each frame mode, alternating (default: %(default)s)")
     bench.add_argument("--serial", type=int, default=20,
                        help="sweep: cases run one by one as the baseline (default: %(default)s)")
+    bench.add_argument("--washout", choices=["classical", "adaptive"], default="classical",
+                       help="sweep: the washout of the cases (default: %(default)s)")
     bench.add_argument("--back-to-back", action="store_true",
                        help="mpc: frames back to back instead of paced at dt (a host's loop)")
     bench.set_defaults(func=_bench)

@@ -244,8 +244,8 @@ class _Channel:
         self.J, self.grad = self.cost_and_gradient(f, w, acc, rate, f_s)
         pose = (self.x[0], self.th)
         vel = (self.x[1], rate)
-        gains, update = list(self.gains), self._update
-        self.gains = [update(g, spec, gr, self.rec, self.dt)
+        gains, update, rec, dt = list(self.gains), self._update, self.rec, self.dt
+        self.gains = [update(g, spec, gr, rec, dt)
                       for g, spec, gr in zip(gains, self.specs, self.grad)]
         if self.tr is not None:                           # exact ZOH, gains of this frame
             P, Gm, u = self.Phi, self.Gam, gains[0] * f
@@ -300,15 +300,14 @@ class _Frame:
     def _advance(self, f, w):
         """One frame from cues ``f``, ``w`` (3 entries each): pose, velocity, acceleration
         (6 entries each: x y z m, psi theta phi rad, and their rates)."""
-        df = [f[i] - self._f0[i] for i in range(3)]
-        dw = [w[i] - self._w0[i] for i in range(3)]
-        c = self.channels
-        (x, th), (vx, rth), ax = c["surge_pitch"].advance(df[0], dw[1])
-        (y, ph), (vy, rph), ay = c["sway_roll"].advance(df[1], dw[0])
-        (z, _), (vz, _), az = c["heave"].advance(df[2], 0.0)
-        (_, ps), (_, rps), _ = c["yaw"].advance(0.0, dw[2])
+        f0, w0, c = self._f0, self._w0, self.channels
+        (x, th), (vx, rth), ax = c["surge_pitch"].advance(f[0] - f0[0], w[1] - w0[1])
+        (y, ph), (vy, rph), ay = c["sway_roll"].advance(f[1] - f0[1], w[0] - w0[0])
+        (z, _), (vz, _), az = c["heave"].advance(f[2] - f0[2], 0.0)
+        (_, ps), (_, rps), _ = c["yaw"].advance(0.0, w[2] - w0[2])
+        prev, dt = self._rate_prev, self.dt
         rate = [rps, rth, rph]
-        acc = [ax, ay, az, *[(rate[i] - self._rate_prev[i]) / self.dt for i in range(3)]]
+        acc = [ax, ay, az, (rps - prev[0]) / dt, (rth - prev[1]) / dt, (rph - prev[2]) / dt]
         self._rate_prev = rate
         self.tilt_rate = [c["surge_pitch"].tilt_rate, c["sway_roll"].tilt_rate]
         return [x, y, z, ps, th, ph], [vx, vy, vz, *rate], acc

@@ -17,7 +17,7 @@ branches that depend on a value are written again, elementwise (:class:`_BatchCh
   the limited rate (:meth:`_BatchChannel._tilt_drate`, :meth:`_BatchChannel._advance_tilt`).
 
 Each operation is the per-case one in its order, so the batch equals B separate
-:meth:`AdaptiveWashout.step` calls to the last bit (``tests/test_adaptive_batch.py`` checks
+:meth:`AdaptiveWashout.step` calls to the last bit (``tests/test_washout_batch.py`` checks
 1e-12 on whole loop runs).  As in the per-case washout the feedback is accepted and unused
 (``docs/washout.md``, Feedback).  Shapes: cues ``f``, ``w`` (B, 3), the feedback (B, 6) or
 None, poses (B, 6).
@@ -162,19 +162,9 @@ class AdaptiveBatch(_Frame):
         self.tilt_rate = [np.where(mask, 0.0, r) for r in self.tilt_rate]
 
     def step(self, f, w, feedback=None):
-        """One frame for all cases.
-
-        Parameters
-        ----------
-        f, w : ndarray (B, 3)
-            Specific force (m/s^2) and angular velocity (rad/s) at the pilot station.
-        feedback : ndarray (B, 6), optional
-            Accepted and unused, as in :meth:`AdaptiveWashout.step`.
-
-        Returns
-        -------
-        ndarray (B, 6)
-            Commanded pose excursions ``[x, y, z, psi, theta, phi]`` (m, rad).
-        """
+        """One frame for all cases: specific forces ``f`` (B, 3) m/s^2 and angular
+        velocities ``w`` (B, 3) rad/s at the pilot station -> the commanded pose excursions
+        ``[x, y, z, psi, theta, phi]`` (B, 6), m and rad.  ``feedback`` (B, 6) is accepted
+        and unused, as in :meth:`AdaptiveWashout.step`."""
         pose, _, _ = self._advance(np.asarray(f, dtype=float).T, np.asarray(w, dtype=float).T)
         return np.stack(np.broadcast_arrays(*pose), axis=1)
