@@ -187,10 +187,10 @@ def test_the_adaptive_batch_equals_per_case_runs(feedback):
     assert type(batch.washout) is AdaptiveBatch
     for (rec, n), brec, p in zip(alone, records, preps):
         assert brec.completed == rec.completed == t.size and brec.error is None
-        assert brec.columns == rec.columns and {"gain", "tilt_rate"} <= set(brec.columns)
+        assert brec.slices == rec.slices and "gain" in brec and "tilt_rate" in brec
         np.testing.assert_allclose(brec.table, rec.table, rtol=0, atol=1e-12)
         assert len(p[3].limiter.interventions) == n
-    gains = [rec.table[:, rec.columns["gain"]] for rec, _ in alone]
+    gains = [rec["gain"] for rec, _ in alone]
     assert all(np.ptp(g, axis=0).max() > 1e-3 for g in gains)    # every case adapted
 
 

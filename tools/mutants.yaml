@@ -496,6 +496,26 @@ batch:
     bug: the optimal washout's batch form not in its registry entry (its sweeps run per case)
     original: '"optimal": WashoutEntry(OptimalWashout, OptimalParams, batch=OptimalBatch),'
     replacement: '"optimal": WashoutEntry(OptimalWashout, OptimalParams, per_case="none"),'
+  - id: batch-ada-01
+    file: cueing/washout/adaptive_batch.py
+    bug: 'adaptive batch: the gains'' ceiling dropped from the projection'
+    original: step = np.minimum(np.maximum(g - dt * spec.rate * grad, spec.low), spec.high)
+    replacement: step = np.maximum(g - dt * spec.rate * grad, spec.low)
+  - id: batch-ada-02
+    file: cueing/washout/adaptive_batch.py
+    bug: 'adaptive batch: at the largest tilt the return is blocked, the way out open'
+    original: (np.abs(th_k) >= rot.tilt_max_angle) & (r * th_k > 0.0)
+    replacement: (np.abs(th_k) >= rot.tilt_max_angle) & (r * th_k < 0.0)
+  - id: batch-ada-03
+    file: cueing/washout/adaptive_batch.py
+    bug: 'adaptive batch: the saturated tilt''s sensitivity not held'
+    original: return np.where(self._sat, 0.0, self.sign * f - self.rot.c * self.sig[1])
+    replacement: return self.sign * f - self.rot.c * self.sig[1]
+  - id: batch-ada-04
+    file: cueing/washout/adaptive_batch.py
+    bug: 'adaptive batch: the saturated tilt moved by the ZOH, not at its limited rate'
+    original: th_k = np.where(sat, self.th_k + self.tilt_rate * self.dt,
+    replacement: th_k = np.where(False, self.th_k + self.tilt_rate * self.dt,
 optimal:
   tests:
   - tests/test_optimal_washout.py
@@ -571,22 +591,22 @@ adaptive:
   - id: ada-03
     file: cueing/washout/adaptive.py
     bug: recovery pulls only the first gain of each channel
-    original: _gain_update(g, spec, gr, self.rec, self.dt)
-    replacement: _gain_update(g, spec, gr, self.rec * (spec is self.specs[0]), self.dt)
+    original: update(g, spec, gr, rec, dt)
+    replacement: update(g, spec, gr, rec * (spec is self.specs[0]), dt)
   - id: ada-04
     file: cueing/washout/adaptive.py
     bug: sway-roll channel driven by the pitch rate
-    original: c["sway_roll"].advance(df[1], dw[0])
-    replacement: c["sway_roll"].advance(df[1], dw[1])
+    original: c["sway_roll"].advance(f[1] - f0[1], w[0] - w0[0])
+    replacement: c["sway_roll"].advance(f[1] - f0[1], w[1] - w0[1])
   - id: ada-05
     file: cueing/washout/adaptive.py
     bug: yaw channel driven by the roll rate
-    original: c["yaw"].advance(0.0, dw[2])
-    replacement: c["yaw"].advance(0.0, dw[0])
+    original: c["yaw"].advance(0.0, w[2] - w0[2])
+    replacement: c["yaw"].advance(0.0, w[0] - w0[0])
   - id: ada-06
     file: cueing/washout/adaptive.py
     bug: tilt not clipped at its limit (one frame beyond)
-    original: self.th_k = min(max(self.th_k, -rot.tilt_max_angle), rot.tilt_max_angle)
+    original: self.th_k = min(max(self.th_k, -lim), lim)
     replacement: self.th_k = self.th_k
   - id: ada-07
     file: cueing/washout/adaptive.py
