@@ -56,6 +56,7 @@ import numpy as np
 
 from .mpc_model import GridMaps, KinematicFunctions, PerceptionMaps, prediction_grid
 from ..platform.actuators import ServoParams
+from .mpc_qp import DirectQP, LDPQP
 from .mpc_servo import ServoRows
 
 __all__ = ["RTIProblem", "QPSolution", "solver_options", "PENALTY", "N_SLACK",
@@ -138,16 +139,15 @@ class RTIProblem:
         self.servo_rows, self._A_soft = sr, np.block([[sr.M, -Ss], [sr.M, Ss]])
 
     def _build_solver(self):
-        import casadi as ca
-
-        nv, nc = 6 * self.n + N_SLACK, self._n_rows()
+        nu, nc = 6 * self.n, self._n_rows()
+        nv = nu + N_SLACK
         self._A_all = np.zeros((nc, nv))
-        qp = {"h": ca.Sparsity.dense(nv, nv), "a": ca.Sparsity.dense(nc, nv)}
-        self.solver = ca.conic("mpc_qp", self.params.solver, qp,
-                               solver_options(self.params.solver))
-        self._lam_a = np.zeros(nc)
-        self._lam_x = np.zeros(nv)
-        self._bind()
+        opts = solver_options(self.params.solver)
+        if self.params.solver == "daqp":
+            legs = np.arange(6 * self.n, 18 * self.n)     # |J V|, |J u|: checked, not posed
+            self.qp = LDPQP(nu, N_SLACK, nc, legs, opts)
+        else:
+            self.qp = DirectQP(self.params.solver, nv, nc, opts)
 
     # -- built once ----------------------------------------------------------------
     def _limits(self, platform, params, leg_limits):
@@ -294,55 +294,17 @@ class RTIProblem:
                               np.full(6 * n, self.a_leg), vtab, ub_soft])
         return H, grad, A, lba, uba
 
-    def _bind(self):
-        """Zero-copy buffers of the conic's inputs and outputs (CasADi ``Function.buffer``).
-
-        Passing numpy arrays to a CasADi call converts them element by element (~2 ms for
-        this QP's dense A); the buffers are written in place instead (column-major views).
-        """
-        S = self.solver
-        self._buf, self._eval = S.buffer()
-        self._in = {k: np.zeros(S.nnz_in(k)) for k in S.name_in()}
-        self._out = {k: np.zeros(S.nnz_out(k)) for k in S.name_out()}
-        for i, k in enumerate(S.name_in()):
-            self._buf.set_arg(i, memoryview(self._in[k]))
-        for i, k in enumerate(S.name_out()):
-            self._buf.set_res(i, memoryview(self._out[k]))
-        nv, nc = 6 * self.n + N_SLACK, self._n_rows()
-        self._H = self._in["h"].reshape((nv, nv), order="F")
-        self._A = self._in["a"].reshape((nc, nv), order="F")
-        self._in["lbx"][:] = self.lbx_all
-        self._in["ubx"][:] = self.ubx_all
-
     def solve(self, p0, v0, u_prev, U_bar, dx_vest, c_ac, warm: bool = True) -> QPSolution:
-        """One real-time iteration: assemble and solve the QP, warm-started from ``U_bar``."""
+        """One real-time iteration: assemble and solve the QP, warm-started from ``U_bar``
+        and the last solve's multipliers (:mod:`cueing.washout.mpc_qp`)."""
         H, grad, A, lba, uba = self.assemble(p0, v0, u_prev, U_bar, dx_vest, c_ac)
-        inp = self._in
-        np.copyto(self._H, H)
-        np.copyto(self._A, A)
-        inp["g"][:], inp["lba"][:], inp["uba"][:] = grad, lba, uba
-        if warm:
-            inp["x0"][:-N_SLACK] = U_bar.ravel()
-            inp["x0"][-N_SLACK:] = 0.0
-            inp["lam_a0"][:], inp["lam_x0"][:] = self._lam_a, self._lam_x
-        else:
-            inp["x0"][:] = inp["lam_a0"][:] = inp["lam_x0"][:] = 0.0
-        self._eval()
-        stats = self._buf.stats()
-        ok = bool(stats.get("success", False))
-        x = self._out["x"].copy()
+        x0 = np.concatenate([U_bar.ravel(), np.zeros(N_SLACK)]) if warm else None
+        x, ok, status = self.qp.solve(H, grad, A, lba, uba, self.lbx_all, self.ubx_all, x0)
         U = x[:-N_SLACK].reshape(self.n, 6)
         if ok and self._satisfies(A, lba, uba, x):
-            self._lam_a = self._out["lam_a"].copy()
-            self._lam_x = self._out["lam_x"].copy()
-        else:
-            ok = False
-        if ok:
-            status = ""
-        elif stats.get("success", False):
-            status = "answer violates the QP constraints"
-        else:
-            status = f"status {stats.get('return_status', '?')}"
+            self.qp.keep_duals()
+        elif ok:
+            ok, status = False, "answer violates the QP constraints"
         return QPSolution(U, ok, status, x[-N_SLACK:])
 
     def _satisfies(self, A, lba, uba, x, tol: float = 1e-5) -> bool:
@@ -355,5 +317,4 @@ class RTIProblem:
 
     def reset_duals(self):
         """Forget the dual warm start (after a fallback or a reset)."""
-        self._lam_a[:] = 0.0
-        self._lam_x[:] = 0.0
+        self.qp.reset_duals()

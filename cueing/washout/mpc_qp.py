@@ -1,0 +1,199 @@
+"""Solving the MPC washout's dense QP every frame (issue 21: the per-frame cost).
+
+The QP of :class:`~cueing.washout.mpc_solver.RTIProblem` is
+
+    min 1/2 x^T H x + g^T x   s.t.  lba <= A x <= uba,  lbx <= x <= ubx,
+
+``x = [U, s]`` (``nu`` inputs, ``ns`` slacks), ``H = blockdiag(H_u, I)``: the slacks carry
+``s^2`` and no cross term.  Two ways to hand it to a CasADi ``conic`` on zero-copy buffers:
+
+- :class:`DirectQP` passes ``H`` and ``A`` as they are (qpOASES, OSQP, and the reference
+  the tests compare against).
+- :class:`LDPQP` (daqp, the default) does the change of variable ``z_u = R x_u``
+  (``H_u = R^T R``, the Cholesky factor) itself, with LAPACK: the QP in ``z`` has the
+  identity Hessian, gradient ``[R^-T g_u, g_s]``, rows ``[A_u R^-1, A_s]`` and the input box
+  as the rows ``R^-1`` (``z_s = s`` keeps its simple bound).  This is the least-distance
+  problem daqp forms internally anyway (it factors ``H`` and multiplies every row by
+  ``R^-1`` in scalar C loops, two thirds of its time on this QP); on an identity Hessian it
+  skips both.  The solution is the same to the solver's tolerance (``x_u = R^-1 z_u``).
+
+Rows that are never active in practice (``optional``: the actuator rate and acceleration
+rows through the leg Jacobian) are left out of the first solve; the answer is then checked
+against them (to daqp's primal tolerance, :data:`ROW_TOL`).  A relaxation whose optimum
+meets the rows it left out is the optimum of the whole QP (the QP is strictly convex), so
+the result is exact; when a left-out row is violated the QP is solved again with every row,
+warm-started from the first answer (counted in :attr:`LDPQP.full_solves`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg.lapack as lapack
+
+__all__ = ["ConicBuffers", "DirectQP", "LDPQP", "ROW_TOL"]
+
+ROW_TOL = 1e-6
+"""Violation of a left-out row that is still accepted (daqp's default ``primal_tol``)."""
+
+
+class ConicBuffers:
+    """A CasADi ``conic`` of dense size (nv variables, nc rows) evaluated on numpy buffers.
+
+    Passing numpy arrays to a CasADi call converts them element by element (~2 ms for this
+    QP's dense ``A``); ``Function.buffer()`` reads and writes numpy memory in place.
+    ``inp``/``out`` map the conic's input and output names to flat arrays; ``H`` (nv, nv)
+    and ``A`` (nc, nv) are column-major views of the ``h`` and ``a`` inputs.
+    """
+
+    def __init__(self, solver: str, nv: int, nc: int, options: dict):
+        import casadi as ca
+
+        qp = {"h": ca.Sparsity.dense(nv, nv), "a": ca.Sparsity.dense(nc, nv)}
+        self.f = ca.conic("mpc_qp", solver, qp, options)
+        self._buf, self._eval = self.f.buffer()
+        self.inp = {k: np.zeros(self.f.nnz_in(k)) for k in self.f.name_in()}
+        self.out = {k: np.zeros(self.f.nnz_out(k)) for k in self.f.name_out()}
+        for i, k in enumerate(self.f.name_in()):
+            self._buf.set_arg(i, memoryview(self.inp[k]))
+        for i, k in enumerate(self.f.name_out()):
+            self._buf.set_res(i, memoryview(self.out[k]))
+        self.H = self.inp["h"].reshape((nv, nv), order="F")
+        self.A = self.inp["a"].reshape((nc, nv), order="F")
+        self.nv, self.nc = nv, nc
+
+    def __call__(self):
+        """Solve; returns (success, status text)."""
+        self._eval()
+        stats = self._buf.stats()
+        if stats.get("success", False):
+            return True, ""
+        return False, f"status {stats.get('return_status', '?')}"
+
+
+class DirectQP:
+    """The QP handed to the conic as it is, duals kept for the warm start."""
+
+    def __init__(self, solver: str, nv: int, nc: int, options: dict):
+        self.c = ConicBuffers(solver, nv, nc, options)
+        self.lam_a, self.lam_x = np.zeros(nc), np.zeros(nv)
+        self.full_solves = 0
+
+    def solve(self, H, g, A, lba, uba, lbx, ubx, x0=None):
+        """Solve (x0: the primal warm start, None for a cold start); returns (x, ok, status)."""
+        c = self.c
+        inp = c.inp
+        np.copyto(c.H, H)
+        np.copyto(c.A, A)
+        inp["g"][:], inp["lba"][:], inp["uba"][:] = g, lba, uba
+        inp["lbx"][:], inp["ubx"][:] = lbx, ubx
+        if x0 is None:
+            inp["x0"][:] = inp["lam_a0"][:] = inp["lam_x0"][:] = 0.0
+        else:
+            inp["x0"][:] = x0
+            inp["lam_a0"][:], inp["lam_x0"][:] = self.lam_a, self.lam_x
+        ok, status = c()
+        return c.out["x"].copy(), ok, status
+
+    def keep_duals(self):
+        """Keep the last solve's multipliers for the next warm start."""
+        self.lam_a[:], self.lam_x[:] = self.c.out["lam_a"], self.c.out["lam_x"]
+
+    def reset_duals(self):
+        self.lam_a[:] = 0.0
+        self.lam_x[:] = 0.0
+
+
+class LDPQP:
+    """The QP as a least-distance problem (identity Hessian) for daqp, see the module.
+
+    Parameters
+    ----------
+    nu, ns : int
+        Inputs and slacks (``H`` is ``blockdiag(H_u, I_ns)``).
+    nc : int
+        Rows of ``A``.
+    optional : array of int
+        Rows left out of the first solve and checked at its answer.
+    options : dict
+        The conic's options.
+    """
+
+    def __init__(self, nu: int, ns: int, nc: int, optional, options: dict):
+        optional = np.asarray(optional, int)
+        self.nu, self.ns, self.nc = nu, ns, nc
+        self.optional = optional
+        self.kept = np.setdiff1d(np.arange(nc), optional)
+        nv = nu + ns
+        self.conics = [ConicBuffers("daqp", nv, rows.size + nu, options)
+                       for rows in (self.kept, np.arange(nc))]
+        for c in self.conics:
+            c.H[...] = np.eye(nv)
+            c.inp["lbx"][:] = np.concatenate([np.full(nu, -np.inf), np.zeros(ns)])
+            c.inp["ubx"][:] = np.inf
+        self.lam_rows, self.lam_box, self.lam_s = np.zeros(nc), np.zeros(nu), np.zeros(ns)
+        self.full_solves = 0
+        self._last = None
+
+    def _transform(self, H, g):
+        """``R^-1`` (nu, nu) of ``H_u = R^T R`` and the gradient in ``z``."""
+        L = np.linalg.cholesky(H[:self.nu, :self.nu])
+        Linv, info = lapack.dtrtri(L, lower=1)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"dtrtri: info {info}")
+        Rinv = Linv.T                                   # R = L^T, R^-1 = L^-T
+        return Rinv, np.concatenate([Linv @ g[:self.nu], g[self.nu:]])
+
+    def _solve_rows(self, c, rows, Rinv, gz, A, lba, uba, lbx, ubx, warm):
+        nu, k = self.nu, rows.size
+        inp = c.inp
+        Ar = A[rows]
+        c.A[:k, :nu] = Ar[:, :nu] @ Rinv
+        c.A[:k, nu:] = Ar[:, nu:]
+        c.A[k:, :nu] = Rinv
+        inp["g"][:] = gz
+        inp["lba"][:k], inp["uba"][:k] = lba[rows], uba[rows]
+        inp["lba"][k:], inp["uba"][k:] = lbx[:nu], ubx[:nu]
+        inp["lbx"][nu:], inp["ubx"][nu:] = lbx[nu:], ubx[nu:]
+        if warm:
+            inp["lam_a0"][:k], inp["lam_a0"][k:] = self.lam_rows[rows], self.lam_box
+            inp["lam_x0"][:nu], inp["lam_x0"][nu:] = 0.0, self.lam_s
+        else:
+            inp["lam_a0"][:] = inp["lam_x0"][:] = 0.0
+        ok, status = c()
+        z = c.out["x"]
+        x = np.concatenate([Rinv @ z[:nu], z[nu:]])
+        self._last = (c, rows)
+        return x, ok, status
+
+    def solve(self, H, g, A, lba, uba, lbx, ubx, x0=None):
+        """Solve (``x0`` None: cold start, else warm from the kept duals; its value is not
+        used, daqp starts from the duals); returns (x, ok, status)."""
+        warm = x0 is not None
+        Rinv, gz = self._transform(H, g)
+        x, ok, status = self._solve_rows(self.conics[0], self.kept, Rinv, gz, A, lba, uba,
+                                         lbx, ubx, warm)
+        if not ok or not self.optional.size:
+            return x, ok, status
+        r = A[self.optional] @ x
+        opt = self.optional
+        if np.all(r >= lba[opt] - ROW_TOL) and np.all(r <= uba[opt] + ROW_TOL):
+            return x, ok, status
+        self.full_solves += 1                           # a left-out row binds: every row
+        self.keep_duals()
+        return self._solve_rows(self.conics[1], np.arange(self.nc), Rinv, gz, A, lba, uba,
+                                lbx, ubx, True)
+
+    def keep_duals(self):
+        """Keep the last solve's multipliers (rows left out: zero) for the next warm start."""
+        c, rows = self._last
+        k = rows.size
+        lam_a = c.out["lam_a"]
+        self.lam_rows[:] = 0.0
+        self.lam_rows[rows] = lam_a[:k]
+        self.lam_box[:] = lam_a[k:]
+        self.lam_s[:] = c.out["lam_x"][self.nu:]
+
+    def reset_duals(self):
+        self.lam_rows[:] = 0.0
+        self.lam_box[:] = 0.0
+        self.lam_s[:] = 0.0
