@@ -171,6 +171,7 @@ class MPCWashout:
         self.iterations_extra = 0                       # second SQP iterations done
         self.solve_ms: list = []
         self._iters = 0
+        self._inside = True
         self._last = [0.0] * 9
         if hasattr(self.problem, "reset_duals"):
             self.problem.reset_duals()
@@ -251,7 +252,8 @@ class MPCWashout:
             if not sol.success:
                 return sol, f"solver: {sol.status or 'failed'}"
             self._iters += 1
-            if self._predicted_inside(p0, v0, sol.U) or it + 1 == self.params.max_iterations:
+            self._inside = self._predicted_inside(p0, v0, sol.U)   # kept for the count
+            if self._inside or it + 1 == self.params.max_iterations:
                 break
             if self.realtime:
                 left = self.params.deadline_ms - (time.perf_counter() - t0) * 1e3
@@ -298,7 +300,7 @@ class MPCWashout:
             U, p1, v1, L1 = self._fallback.plan(cause, p0, v0, U_bar)
         else:
             self._solved = (U, self._k)
-            self._check_prediction(p0, v0, U)
+            self._check_prediction()
         self._commit(U, p1, v1, L1, c_ac, cause is not None)
         self.solve_ms.append((time.perf_counter() - t0) * 1e3)
         return WashoutOutput(p1, v1, U[0].copy())
@@ -308,12 +310,13 @@ class MPCWashout:
         :mod:`cueing.washout.mpc_servo` (the run path passes the run's servo)."""
         self.problem.set_servo(servo)
 
-    def _check_prediction(self, p0, v0, U):
-        """Count a solved plan whose true lengths at a grid point leave the stroke.
+    def _check_prediction(self):
+        """Count a solved plan whose true lengths at a grid point leave the stroke (the
+        check :meth:`_solve` made of the plan it returned).
 
         (A fallback's plan is checked by the fallback itself: the exact continuation frame
         by frame inside the stroke less half the margin, or the braking path.)"""
-        if not self._predicted_inside(p0, v0, U):
+        if not self._inside:
             self.limit_violations["predicted"] += 1
 
     def _commit(self, U, p1, v1, L1, c_ac, fell_back):

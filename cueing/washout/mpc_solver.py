@@ -167,6 +167,10 @@ class RTIProblem:
         self.lbx_all = np.concatenate([self.lbx, np.zeros(N_SLACK)])
         self.ubx_all = np.concatenate([self.ubx, np.full(N_SLACK, np.inf)])
         self.g_slack = np.full(N_SLACK, PENALTY)
+        n = self.n                                        # the rate bounds' constant parts
+        self._v_hi = np.tile(self.v_tab, n)
+        self._att = (np.arange(n)[:, None] * 6 + np.array([5, 4, 3])).ravel()  # phi', theta', psi'
+        self._reach = np.repeat(g.tau, 3) * 0.9 * np.tile(self.a_tab[[5, 4, 3]], n)
 
     def _n_rows(self):
         return 24 * self.n + 12 * min(SERVO_BLOCKS, self.n)
@@ -237,11 +241,9 @@ class RTIProblem:
     def rate_bounds(self, v0, c_ac):
         """Bounds (lo, hi) (N*6,) on the block-end pose rates ``V``: Table I, the terminal
         rest, and the tilt-rate interval on the attitude rates (see the module)."""
-        n, g = self.n, self.grid
-        hi, lo = np.tile(self.v_tab, n), -np.tile(self.v_tab, n)
-        att = (np.arange(n)[:, None] * 6 + np.array([5, 4, 3])).ravel()   # phi', theta', psi'
+        n, att, reach = self.n, self._att, self._reach
+        hi, lo = self._v_hi.copy(), -self._v_hi
         wa, wt = np.asarray(c_ac)[:, 3:6].ravel(), self.params.tilt_rate_limit
-        reach = np.repeat(g.tau, 3) * 0.9 * np.tile(self.a_tab[[5, 4, 3]], n)
         w0 = np.tile(np.asarray(v0, float)[[5, 4, 3]], n)
         up = np.maximum(np.maximum(wa, 0.0), wt + np.minimum(wa, 0.0))
         dn = np.minimum(np.minimum(wa, 0.0), np.maximum(wa, 0.0) - wt)
