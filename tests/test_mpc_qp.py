@@ -85,7 +85,7 @@ def test_least_distance_form_gives_the_whole_qps_answer(recorded):
     solver's tolerance: qpOASES cold-started differs from daqp by 2.8e-5 on one of them.)"""
     qps, wash = recorded
     pb = wash.problem
-    ldp = LDPQP(6 * pb.n, N_SLACK, qps[0][2].shape[0], np.arange(6 * pb.n, 18 * pb.n),
+    ldp = LDPQP(6 * pb.n, N_SLACK, qps[0][2].shape[0], pb.optional_rows(),
                 solver_options("daqp"))
     dx = []
     for k, qp in enumerate(qps):
@@ -115,8 +115,8 @@ def test_a_binding_leg_row_is_posed_and_met(langley):
     wash.problem = tight
     wash.reset()
     qps, _ = _record(wash, 400, start=150)
-    assert tight.qp.full_solves > 0
-    ldp = LDPQP(6 * tight.n, N_SLACK, qps[0][2].shape[0], np.arange(6 * tight.n, 18 * tight.n),
+    assert tight.qp.resolves > 0
+    ldp = LDPQP(6 * tight.n, N_SLACK, qps[0][2].shape[0], tight.optional_rows(),
                 solver_options("daqp"))
     for qp in qps[::25]:
         x, ok, _ = ldp.solve(*qp, tight.lbx_all, tight.ubx_all, None)

@@ -106,6 +106,9 @@ class DirectQP:
 class LDPQP:
     """The QP as a least-distance problem (identity Hessian) for daqp, see the module.
 
+    The rows are those of ``A`` (``nc``) followed by the input box ``lbx_u <= x_u <= ubx_u``
+    (``nu``; in ``z`` the rows ``R^-1``): ``nc + nu`` rows in all.
+
     Parameters
     ----------
     nu, ns : int
@@ -113,25 +116,32 @@ class LDPQP:
     nc : int
         Rows of ``A``.
     optional : array of int
-        Rows left out of the first solve and checked at its answer.
+        Rows (of the ``nc + nu``) left out of the first solve and checked at its answer.
     options : dict
         The conic's options.
+
+    Attributes
+    ----------
+    full_solves : int
+        Solves with every row: a left-out row was violated (``resolves``, the first solve
+        counted too) or bound in the frame before.
     """
 
     def __init__(self, nu: int, ns: int, nc: int, optional, options: dict):
-        optional = np.asarray(optional, int)
         self.nu, self.ns, self.nc = nu, ns, nc
-        self.optional = optional
-        self.kept = np.setdiff1d(np.arange(nc), optional)
+        m = nc + nu
+        self.optional = np.unique(np.asarray(optional, int))
+        self.kept = np.setdiff1d(np.arange(m), self.optional)
+        self.every = np.arange(m)
         nv = nu + ns
-        self.conics = [ConicBuffers("daqp", nv, rows.size + nu, options)
-                       for rows in (self.kept, np.arange(nc))]
+        self.conics = [ConicBuffers("daqp", nv, rows.size, options)
+                       for rows in (self.kept, self.every)]
         for c in self.conics:
             c.H[...] = np.eye(nv)
             c.inp["lbx"][:] = np.concatenate([np.full(nu, -np.inf), np.zeros(ns)])
             c.inp["ubx"][:] = np.inf
-        self.lam_rows, self.lam_box, self.lam_s = np.zeros(nc), np.zeros(nu), np.zeros(ns)
-        self.full_solves = 0
+        self.lam_rows, self.lam_s = np.zeros(m), np.zeros(ns)
+        self.full_solves = self.resolves = 0
         self._last = None
 
     def _transform(self, H, g):
@@ -140,60 +150,64 @@ class LDPQP:
         Linv, info = lapack.dtrtri(L, lower=1)
         if info != 0:
             raise np.linalg.LinAlgError(f"dtrtri: info {info}")
-        Rinv = Linv.T                                   # R = L^T, R^-1 = L^-T
-        return Rinv, np.concatenate([Linv @ g[:self.nu], g[self.nu:]])
+        return Linv.T, np.concatenate([Linv @ g[:self.nu], g[self.nu:]])  # R^-1 = L^-T
 
-    def _solve_rows(self, c, rows, Rinv, gz, A, lba, uba, lbx, ubx, warm):
-        nu, k = self.nu, rows.size
-        inp = c.inp
-        Ar = A[rows]
+    def _solve_rows(self, c, rows, Rinv, gz, bounds, A, warm):
+        """Solve on the conic ``c`` with the rows ``rows``; returns (x, ok, status)."""
+        nu, nc = self.nu, self.nc
+        inp, k = c.inp, int(np.searchsorted(rows, nc))   # rows of A, then box rows
+        Ar = A[rows[:k]]
         c.A[:k, :nu] = Ar[:, :nu] @ Rinv
         c.A[:k, nu:] = Ar[:, nu:]
-        c.A[k:, :nu] = Rinv
+        c.A[k:, :nu] = Rinv[rows[k:] - nc]
+        c.A[k:, nu:] = 0.0
         inp["g"][:] = gz
-        inp["lba"][:k], inp["uba"][:k] = lba[rows], uba[rows]
-        inp["lba"][k:], inp["uba"][k:] = lbx[:nu], ubx[:nu]
-        inp["lbx"][nu:], inp["ubx"][nu:] = lbx[nu:], ubx[nu:]
+        inp["lba"][:], inp["uba"][:] = bounds[0][rows], bounds[1][rows]
+        inp["lbx"][nu:], inp["ubx"][nu:] = bounds[2], bounds[3]
         if warm:
-            inp["lam_a0"][:k], inp["lam_a0"][k:] = self.lam_rows[rows], self.lam_box
-            inp["lam_x0"][:nu], inp["lam_x0"][nu:] = 0.0, self.lam_s
+            inp["lam_a0"][:], inp["lam_x0"][nu:] = self.lam_rows[rows], self.lam_s
+            inp["lam_x0"][:nu] = 0.0
         else:
             inp["lam_a0"][:] = inp["lam_x0"][:] = 0.0
         ok, status = c()
         z = c.out["x"]
-        x = np.concatenate([Rinv @ z[:nu], z[nu:]])
         self._last = (c, rows)
-        return x, ok, status
+        return np.concatenate([Rinv @ z[:nu], z[nu:]]), ok, status
 
     def solve(self, H, g, A, lba, uba, lbx, ubx, x0=None):
         """Solve (``x0`` None: cold start, else warm from the kept duals; its value is not
-        used, daqp starts from the duals); returns (x, ok, status)."""
-        warm = x0 is not None
+        used, daqp starts from the duals); returns (x, ok, status).
+
+        The rows left out are posed too when one of them bound in the last solve kept."""
+        nu, warm = self.nu, x0 is not None
         Rinv, gz = self._transform(H, g)
-        x, ok, status = self._solve_rows(self.conics[0], self.kept, Rinv, gz, A, lba, uba,
-                                         lbx, ubx, warm)
-        if not ok or not self.optional.size:
-            return x, ok, status
-        r = A[self.optional] @ x
-        opt = self.optional
-        if np.all(r >= lba[opt] - ROW_TOL) and np.all(r <= uba[opt] + ROW_TOL):
-            return x, ok, status
-        self.full_solves += 1                           # a left-out row binds: every row
-        self.keep_duals()
-        return self._solve_rows(self.conics[1], np.arange(self.nc), Rinv, gz, A, lba, uba,
-                                lbx, ubx, True)
+        bounds = (np.concatenate([lba, lbx[:nu]]), np.concatenate([uba, ubx[:nu]]),
+                  lbx[nu:], ubx[nu:])
+        every = warm and bool(np.any(self.lam_rows[self.optional]))
+        if not every:
+            x, ok, status = self._solve_rows(self.conics[0], self.kept, Rinv, gz, bounds, A,
+                                             warm)
+            if not ok or self._meets(x, A, bounds):
+                return x, ok, status
+            self.resolves += 1                          # a left-out row binds: every row
+            self.keep_duals()
+        self.full_solves += 1
+        return self._solve_rows(self.conics[1], self.every, Rinv, gz, bounds, A, True)
+
+    def _meets(self, x, A, bounds):
+        """The left-out rows hold at ``x`` (to :data:`ROW_TOL`)."""
+        opt, nc = self.optional, self.nc
+        k = int(np.searchsorted(opt, nc))
+        r = np.concatenate([A[opt[:k]] @ x, x[opt[k:] - nc]])
+        return bool(np.all(r >= bounds[0][opt] - ROW_TOL) and np.all(r <= bounds[1][opt] + ROW_TOL))
 
     def keep_duals(self):
         """Keep the last solve's multipliers (rows left out: zero) for the next warm start."""
         c, rows = self._last
-        k = rows.size
-        lam_a = c.out["lam_a"]
         self.lam_rows[:] = 0.0
-        self.lam_rows[rows] = lam_a[:k]
-        self.lam_box[:] = lam_a[k:]
+        self.lam_rows[rows] = c.out["lam_a"]
         self.lam_s[:] = c.out["lam_x"][self.nu:]
 
     def reset_duals(self):
         self.lam_rows[:] = 0.0
-        self.lam_box[:] = 0.0
         self.lam_s[:] = 0.0

@@ -144,10 +144,20 @@ class RTIProblem:
         self._A_all = np.zeros((nc, nv))
         opts = solver_options(self.params.solver)
         if self.params.solver == "daqp":
-            legs = np.arange(6 * self.n, 18 * self.n)     # |J V|, |J u|: checked, not posed
-            self.qp = LDPQP(nu, N_SLACK, nc, legs, opts)
+            self.qp = LDPQP(nu, N_SLACK, nc, self.optional_rows(), opts)
         else:
             self.qp = DirectQP(self.params.solver, nv, nc, opts)
+
+    def optional_rows(self):
+        """Rows the daqp QP leaves out until they bind (:class:`~cueing.washout.mpc_qp.LDPQP`),
+        of ``A``'s rows followed by the input box: the actuator rates and accelerations
+        ``|J V|``, ``|J u|``, the servo rows and the box ``|u| <=`` Table I.  Measured on the
+        takeoff and landing (9,302 QPs): the leg rows never bind, the servo rows on 73 QPs
+        in four runs of consecutive frames, the box on 25; the length and pose-rate rows
+        (with the tilt bounds and the terminal rest) bind on most frames and are always posed."""
+        n = self.n
+        return np.concatenate([np.arange(6 * n, 18 * n), np.arange(24 * n, self._n_rows()),
+                               self._n_rows() + np.arange(6 * n)])
 
     # -- built once ----------------------------------------------------------------
     def _limits(self, platform, params, leg_limits):
