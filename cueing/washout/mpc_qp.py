@@ -30,10 +30,30 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg.lapack as lapack
 
-__all__ = ["ConicBuffers", "DirectQP", "LDPQP", "ROW_TOL"]
+__all__ = ["ConicBuffers", "DirectQP", "LDPQP", "ROW_TOL", "small_matmul"]
 
 ROW_TOL = 1e-6
 """Violation of a left-out row that is still accepted (daqp's default ``primal_tol``)."""
+
+
+_ONE_THREAD = 262144
+"""OpenBLAS runs a product ``m n k`` below this on one thread (``GEMM_MULTITHREAD_THRESHOLD``
+4 x 65536): the QP's products (72 x 72 x m) are above it, and on a loaded 2-core machine a
+second BLAS thread that is not scheduled makes the caller wait (measured: 144 x 72 x 72 in
+3 ms threaded against 0.35 ms on one thread, load average 9)."""
+
+
+def small_matmul(A, B):
+    """``A @ B`` (m, k) x (k, n) in blocks of rows that each stay on one BLAS thread."""
+    m, k = A.shape
+    n = B.shape[1]
+    step = max(1, (_ONE_THREAD - 1) // (k * n))
+    if m <= step:
+        return A @ B
+    out = np.empty((m, n))
+    for i in range(0, m, step):
+        np.matmul(A[i:i + step], B, out=out[i:i + step])
+    return out
 
 
 class ConicBuffers:
@@ -157,7 +177,7 @@ class LDPQP:
         nu, nc = self.nu, self.nc
         inp, k = c.inp, int(np.searchsorted(rows, nc))   # rows of A, then box rows
         Ar = A[rows[:k]]
-        c.A[:k, :nu] = Ar[:, :nu] @ Rinv
+        c.A[:k, :nu] = small_matmul(Ar[:, :nu], Rinv)
         c.A[:k, nu:] = Ar[:, nu:]
         c.A[k:, :nu] = Rinv[rows[k:] - nc]
         c.A[k:, nu:] = 0.0

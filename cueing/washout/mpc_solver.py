@@ -56,7 +56,7 @@ import numpy as np
 
 from .mpc_model import GridMaps, KinematicFunctions, PerceptionMaps, prediction_grid
 from ..platform.actuators import ServoParams
-from .mpc_qp import DirectQP, LDPQP
+from .mpc_qp import DirectQP, LDPQP, small_matmul
 from .mpc_servo import ServoRows
 
 __all__ = ["RTIProblem", "QPSolution", "solver_options", "PENALTY", "N_SLACK",
@@ -279,14 +279,14 @@ class RTIProblem:
         c = c - self._c_ref                              # f relative to (0, 0, -g)
         c = c - np.einsum("iab,ib->ia", Ja, u_l) + np.einsum("iab,ib->ia", Jq, Pm_free - p_l) \
             + np.einsum("iab,ib->ia", Jv, v0 - v_l)      # c(U) = c + Gc U, exactly affine
-        Mt = self.w_track[:, None] * (self.perc.Oc @ Gc)
+        Mt = self.w_track[:, None] * small_matmul(self.perc.Oc, Gc)
         mt = self.w_track * (self.perc.Ox @ dx_vest
                              + self.perc.Oc @ (c.ravel() - c_ac.ravel()))
         nu = 6 * n
         H = np.eye(nu + N_SLACK)                          # s^2 on the slacks
         Mc = self.w_cue[:, None] * Gc                     # the cues themselves, unfiltered
         mc = self.w_cue * (c.ravel() - c_ac.ravel())
-        H[:nu, :nu] = self.H_const + Mt.T @ Mt + Mc.T @ Mc
+        H[:nu, :nu] = self.H_const + small_matmul(Mt.T, Mt) + small_matmul(Mc.T, Mc)
         grad = np.concatenate([self._gradient_const(p0, v0, u_prev) + Mt.T @ mt + Mc.T @ mc,
                                self.g_slack])
         A_len = self._blocks(J, g.Sp)
