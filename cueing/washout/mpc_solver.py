@@ -47,7 +47,9 @@ Two constraints of issue 21:
   ahead the Table I rate alone keeps ``|c1 V|`` inside the bound and the blocks are long.
 
 The QP has a fixed dense structure and is built once as a CasADi ``conic``; each frame only
-its numbers change and the previous primal and dual solutions warm-start it.
+its numbers change and the previous primal and dual solutions warm-start it.  With daqp it
+is handed over as a least-distance problem, the rows that rarely bind checked at the answer
+instead of posed (:mod:`cueing.washout.mpc_qp`, :meth:`RTIProblem.optional_rows`).
 """
 
 from __future__ import annotations
