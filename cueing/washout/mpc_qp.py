@@ -39,7 +39,7 @@ ROW_TOL = 1e-6
 _ONE_THREAD = 262144
 """OpenBLAS runs a product ``m n k`` below this on one thread (``GEMM_MULTITHREAD_THRESHOLD``
 4 x 65536): the QP's products (72 x 72 x m) are above it, and on a loaded 2-core machine a
-second BLAS thread that is not scheduled makes the caller wait (measured: 144 x 72 x 72 in
+second BLAS thread that is not scheduled makes the caller wait (measured: 360 x 78 x 78 in
 3 ms threaded against 0.35 ms on one thread, load average 9)."""
 
 
