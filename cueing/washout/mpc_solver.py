@@ -47,7 +47,9 @@ Two constraints of issue 21:
   ahead the Table I rate alone keeps ``|c1 V|`` inside the bound and the blocks are long.
 
 The QP has a fixed dense structure and is built once as a CasADi ``conic``; each frame only
-its numbers change and the previous primal and dual solutions warm-start it.
+its numbers change and the previous primal and dual solutions warm-start it.  With daqp it
+is handed over as a least-distance problem, the rows that rarely bind checked at the answer
+instead of posed (:mod:`cueing.washout.mpc_qp`, :meth:`RTIProblem.optional_rows`).
 """
 
 from __future__ import annotations
@@ -56,6 +58,7 @@ import numpy as np
 
 from .mpc_model import GridMaps, KinematicFunctions, PerceptionMaps, prediction_grid
 from ..platform.actuators import ServoParams
+from .mpc_qp import DirectQP, LDPQP, small_matmul
 from .mpc_servo import ServoRows
 
 __all__ = ["RTIProblem", "QPSolution", "solver_options", "PENALTY", "N_SLACK",
@@ -138,16 +141,25 @@ class RTIProblem:
         self.servo_rows, self._A_soft = sr, np.block([[sr.M, -Ss], [sr.M, Ss]])
 
     def _build_solver(self):
-        import casadi as ca
-
-        nv, nc = 6 * self.n + N_SLACK, self._n_rows()
+        nu, nc = 6 * self.n, self._n_rows()
+        nv = nu + N_SLACK
         self._A_all = np.zeros((nc, nv))
-        qp = {"h": ca.Sparsity.dense(nv, nv), "a": ca.Sparsity.dense(nc, nv)}
-        self.solver = ca.conic("mpc_qp", self.params.solver, qp,
-                               solver_options(self.params.solver))
-        self._lam_a = np.zeros(nc)
-        self._lam_x = np.zeros(nv)
-        self._bind()
+        opts = solver_options(self.params.solver)
+        if self.params.solver == "daqp":
+            self.qp = LDPQP(nu, N_SLACK, nc, self.optional_rows(), opts)
+        else:
+            self.qp = DirectQP(self.params.solver, nv, nc, opts)
+
+    def optional_rows(self):
+        """Rows the daqp QP leaves out until they bind (:class:`~cueing.washout.mpc_qp.LDPQP`),
+        of ``A``'s rows followed by the input box: the actuator rates and accelerations
+        ``|J V|``, ``|J u|``, the servo rows and the box ``|u| <=`` Table I.  Measured on the
+        takeoff and landing (9,302 QPs): the leg rows never bind, the servo rows on 73 QPs
+        in four runs of consecutive frames, the box on 25; the length and pose-rate rows
+        (with the tilt bounds and the terminal rest) bind on most frames and are always posed."""
+        n = self.n
+        return np.concatenate([np.arange(6 * n, 18 * n), np.arange(24 * n, self._n_rows()),
+                               self._n_rows() + np.arange(6 * n)])
 
     # -- built once ----------------------------------------------------------------
     def _limits(self, platform, params, leg_limits):
@@ -167,6 +179,10 @@ class RTIProblem:
         self.lbx_all = np.concatenate([self.lbx, np.zeros(N_SLACK)])
         self.ubx_all = np.concatenate([self.ubx, np.full(N_SLACK, np.inf)])
         self.g_slack = np.full(N_SLACK, PENALTY)
+        n = self.n                                        # the rate bounds' constant parts
+        self._v_hi = np.tile(self.v_tab, n)
+        self._att = (np.arange(n)[:, None] * 6 + np.array([5, 4, 3])).ravel()  # phi', theta', psi'
+        self._reach = np.repeat(g.tau, 3) * 0.9 * np.tile(self.a_tab[[5, 4, 3]], n)
 
     def _n_rows(self):
         return 24 * self.n + 12 * min(SERVO_BLOCKS, self.n)
@@ -237,11 +253,9 @@ class RTIProblem:
     def rate_bounds(self, v0, c_ac):
         """Bounds (lo, hi) (N*6,) on the block-end pose rates ``V``: Table I, the terminal
         rest, and the tilt-rate interval on the attitude rates (see the module)."""
-        n, g = self.n, self.grid
-        hi, lo = np.tile(self.v_tab, n), -np.tile(self.v_tab, n)
-        att = (np.arange(n)[:, None] * 6 + np.array([5, 4, 3])).ravel()   # phi', theta', psi'
+        n, att, reach = self.n, self._att, self._reach
+        hi, lo = self._v_hi.copy(), -self._v_hi
         wa, wt = np.asarray(c_ac)[:, 3:6].ravel(), self.params.tilt_rate_limit
-        reach = np.repeat(g.tau, 3) * 0.9 * np.tile(self.a_tab[[5, 4, 3]], n)
         w0 = np.tile(np.asarray(v0, float)[[5, 4, 3]], n)
         up = np.maximum(np.maximum(wa, 0.0), wt + np.minimum(wa, 0.0))
         dn = np.minimum(np.minimum(wa, 0.0), np.maximum(wa, 0.0) - wt)
@@ -267,14 +281,14 @@ class RTIProblem:
         c = c - self._c_ref                              # f relative to (0, 0, -g)
         c = c - np.einsum("iab,ib->ia", Ja, u_l) + np.einsum("iab,ib->ia", Jq, Pm_free - p_l) \
             + np.einsum("iab,ib->ia", Jv, v0 - v_l)      # c(U) = c + Gc U, exactly affine
-        Mt = self.w_track[:, None] * (self.perc.Oc @ Gc)
+        Mt = self.w_track[:, None] * small_matmul(self.perc.Oc, Gc)
         mt = self.w_track * (self.perc.Ox @ dx_vest
                              + self.perc.Oc @ (c.ravel() - c_ac.ravel()))
         nu = 6 * n
         H = np.eye(nu + N_SLACK)                          # s^2 on the slacks
         Mc = self.w_cue[:, None] * Gc                     # the cues themselves, unfiltered
         mc = self.w_cue * (c.ravel() - c_ac.ravel())
-        H[:nu, :nu] = self.H_const + Mt.T @ Mt + Mc.T @ Mc
+        H[:nu, :nu] = self.H_const + small_matmul(Mt.T, Mt) + small_matmul(Mc.T, Mc)
         grad = np.concatenate([self._gradient_const(p0, v0, u_prev) + Mt.T @ mt + Mc.T @ mc,
                                self.g_slack])
         A_len = self._blocks(J, g.Sp)
@@ -294,55 +308,17 @@ class RTIProblem:
                               np.full(6 * n, self.a_leg), vtab, ub_soft])
         return H, grad, A, lba, uba
 
-    def _bind(self):
-        """Zero-copy buffers of the conic's inputs and outputs (CasADi ``Function.buffer``).
-
-        Passing numpy arrays to a CasADi call converts them element by element (~2 ms for
-        this QP's dense A); the buffers are written in place instead (column-major views).
-        """
-        S = self.solver
-        self._buf, self._eval = S.buffer()
-        self._in = {k: np.zeros(S.nnz_in(k)) for k in S.name_in()}
-        self._out = {k: np.zeros(S.nnz_out(k)) for k in S.name_out()}
-        for i, k in enumerate(S.name_in()):
-            self._buf.set_arg(i, memoryview(self._in[k]))
-        for i, k in enumerate(S.name_out()):
-            self._buf.set_res(i, memoryview(self._out[k]))
-        nv, nc = 6 * self.n + N_SLACK, self._n_rows()
-        self._H = self._in["h"].reshape((nv, nv), order="F")
-        self._A = self._in["a"].reshape((nc, nv), order="F")
-        self._in["lbx"][:] = self.lbx_all
-        self._in["ubx"][:] = self.ubx_all
-
     def solve(self, p0, v0, u_prev, U_bar, dx_vest, c_ac, warm: bool = True) -> QPSolution:
-        """One real-time iteration: assemble and solve the QP, warm-started from ``U_bar``."""
+        """One real-time iteration: assemble and solve the QP, warm-started from ``U_bar``
+        and the last solve's multipliers (:mod:`cueing.washout.mpc_qp`)."""
         H, grad, A, lba, uba = self.assemble(p0, v0, u_prev, U_bar, dx_vest, c_ac)
-        inp = self._in
-        np.copyto(self._H, H)
-        np.copyto(self._A, A)
-        inp["g"][:], inp["lba"][:], inp["uba"][:] = grad, lba, uba
-        if warm:
-            inp["x0"][:-N_SLACK] = U_bar.ravel()
-            inp["x0"][-N_SLACK:] = 0.0
-            inp["lam_a0"][:], inp["lam_x0"][:] = self._lam_a, self._lam_x
-        else:
-            inp["x0"][:] = inp["lam_a0"][:] = inp["lam_x0"][:] = 0.0
-        self._eval()
-        stats = self._buf.stats()
-        ok = bool(stats.get("success", False))
-        x = self._out["x"].copy()
+        x0 = np.concatenate([U_bar.ravel(), np.zeros(N_SLACK)]) if warm else None
+        x, ok, status = self.qp.solve(H, grad, A, lba, uba, self.lbx_all, self.ubx_all, x0)
         U = x[:-N_SLACK].reshape(self.n, 6)
         if ok and self._satisfies(A, lba, uba, x):
-            self._lam_a = self._out["lam_a"].copy()
-            self._lam_x = self._out["lam_x"].copy()
-        else:
-            ok = False
-        if ok:
-            status = ""
-        elif stats.get("success", False):
-            status = "answer violates the QP constraints"
-        else:
-            status = f"status {stats.get('return_status', '?')}"
+            self.qp.keep_duals()
+        elif ok:
+            ok, status = False, "answer violates the QP constraints"
         return QPSolution(U, ok, status, x[-N_SLACK:])
 
     def _satisfies(self, A, lba, uba, x, tol: float = 1e-5) -> bool:
@@ -355,5 +331,4 @@ class RTIProblem:
 
     def reset_duals(self):
         """Forget the dual warm start (after a fallback or a reset)."""
-        self._lam_a[:] = 0.0
-        self._lam_x[:] = 0.0
+        self.qp.reset_duals()
