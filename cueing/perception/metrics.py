@@ -31,7 +31,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 import scipy.signal
 
-from .thresholds import ThresholdScore, threshold_score
+from .thresholds import PERCEPTION_THRESHOLDS, ThresholdScore, threshold_score
 from .vestibular import VestibularModel
 from ..constants import G
 from ..constants import CUE_AXES
@@ -50,8 +50,13 @@ __all__ = [
 ]
 
 UNITS = ("m/s^2", "m/s^2", "m/s^2", "rad/s", "rad/s", "rad/s")
-DEFAULT_THRESHOLDS = (0.1, 0.1, 0.1, math.radians(0.5), math.radians(0.5), math.radians(0.5))
-"""False-cue thresholds on perceived cues (m/s^2, rad/s): cueing's defaults, not literature."""
+DEFAULT_THRESHOLDS = PERCEPTION_THRESHOLDS
+"""False-cue thresholds on perceived cues (m/s^2, rad/s): the literature's direction-detection
+thresholds of :data:`cueing.perception.thresholds.PERCEPTION_THRESHOLDS` (Benson et al. 1986,
+1989), the same as the perceptual score's.  Applied to the vestibular models' outputs: the
+canal models' gain is about 1 over 0.3-3 rad/s, the default otolith model's 0.4-0.85, so for
+specific force the threshold is the stimulus threshold only approximately
+(``docs/perception.md``)."""
 
 
 def _jsonable(obj):
