@@ -77,7 +77,6 @@ class RunData:
         return float(dt) if dt else float(np.median(np.diff(self.t)))
 
 
-
 def read_json(path: Path, folder: Path, expect=dict):
     """``path`` parsed (a ``dict``, or what ``expect`` says), or a :class:`ReportError`
     naming ``folder`` and the file."""
