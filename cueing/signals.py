@@ -75,7 +75,8 @@ class NamedSignals:
         """Read a CSV written by :meth:`to_csv`.  ``signal_columns`` names the signals to
         expect (name -> suffixes); the file's other columns are grouped by the name before
         their last ``_`` (``tilt_rate_theta`` -> ``tilt_rate``).  Raises ConfigError naming
-        the file for a file without a ``t`` column or with a non-numeric value."""
+        the file for a file without a ``t`` column, with a non-numeric value or with rows
+        shorter or longer than the header."""
         path = Path(path)
         with path.open(newline="") as fh:
             header = next(csv.reader(fh), [])
@@ -86,6 +87,9 @@ class NamedSignals:
             table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
         except ValueError as exc:
             raise ConfigError(f"expected numbers in every column ({exc})", file=path) from None
+        if table.shape[1] != len(header):
+            raise ConfigError(f"expected one value per column name, found {table.shape[1]} "
+                              f"values under {len(header)} names", file=path)
         index = {name: j for j, name in enumerate(header)}
         labels, used = {}, {"t"}
         for sig, suffixes in signal_columns.items():

@@ -41,6 +41,10 @@ def test_a_file_that_is_not_a_signal_table_is_refused(tmp_path):
     bad.write_text("t,a_x\n0,1\n1,oops\n")
     with pytest.raises(ConfigError, match=r"bad.csv.*expected numbers in every column"):
         NamedSignals.from_csv(bad, {})
+    bad.write_text("t,a_x,a_y\n0,1\n1,3\n")
+    with pytest.raises(ConfigError, match=r"bad.csv.*expected one value per column name, "
+                                          r"found 2 values under 3 names"):
+        NamedSignals.from_csv(bad, {})
     bad.write_text("t,a_x,a_y\n0,1,2\n1,3,4\n")
     got = NamedSignals.from_csv(bad, {})
     assert got.signal_columns == {"a": ("x", "y")}
