@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 import aircraft
-from cueing.platform import Platform
 from cueing.platform.actuators import actuator_limits
 from cueing.washout.mpc import MPCParams, MPCWashout
 from cueing.washout.mpc_qp import LDPQP, DirectQP
@@ -18,12 +17,11 @@ DT = 0.01
 
 
 def _tight(langley, shrink=0.6):
-    """The Langley geometry with the stroke shrunk about the neutral lengths."""
-    L0 = langley.neutral_lengths.mean()
-    lo, hi = langley.length_limits
-    limits = (L0 - shrink * (L0 - lo) * 0.5, L0 + shrink * (hi - L0) * 0.5)
-    return Platform(langley.upper_points, langley.lower_points, langley.neutral_pose, limits,
-                    name="tight", limits=langley.limits)
+    """The Langley geometry with the stroke shrunk about the neutral lengths (the MPC tests'
+    tight stroke, :func:`tests.test_mpc_washout._tight_platform`)."""
+    from test_mpc_washout import _tight_platform
+
+    return _tight_platform(langley, shrink)
 
 
 def _record(wash, frames, start=0):
