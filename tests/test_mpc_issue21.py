@@ -92,7 +92,8 @@ def test_servo_rows_keep_the_predicted_error_inside_the_spec(langley):
         return np.abs(c1 * res.velocity[:, 2] + c2 * acc + c3 * jerk).max()
 
     sharp = {"weight_cue_f": (0.0, 0.0, 0.0), "weight_cue_w": (0.0, 0.0, 0.0),
-             "weight_w": (100.0, 100.0, 100.0)}        # the weights before issue 21
+             "weight_w": (100.0, 100.0, 100.0),        # the weights before issue 21,
+             "reference_decay": (0.0,) * 6}            # and the cue held over the horizon
     assert worst(sharp) <= 0.9 * SERVO_SPEC[0] * (1 + 1e-6)
     assert worst({**sharp, "servo_spec_fraction": 10.0}) > 2 * SERVO_SPEC[0]
     assert worst({}) <= 0.9 * SERVO_SPEC[0] * (1 + 1e-6)

@@ -78,10 +78,17 @@ CONTEXT = {
     # ever solved, every frame brakes towards neutral
     ("mpc", ("brake_time",)): {"profile": "tilted", "washout": {
         "stroke_margin": 0.3, "stroke_margin_far": 0.3}},
-    # the servo overshoots the limiter's stop (10 mm at full speed) past a 5 mm margin
+    # plans that reach the stroke: the walk's short run, with the rate and heave
+    # references faded over the horizon (issue 21), stays clear of its ends
+    ("mpc", ("stroke_margin",)): {"profile": "stroke", "washout": {}},
+    ("mpc", ("stroke_margin_far",)): {"profile": "stroke", "washout": {}},
+    # the servo overshoots the limiter's stop (10 mm at full speed) past a 5 mm margin; the
+    # cues held over the horizon and no unfiltered heave weight (the MPC before issue 21's
+    # reference fade) drive the legs hardest
     ("run", ("servo", "cushion")): {"profile": "stroke", "type": "mpc", "washout": {
         **_NO_STROKE_MARGIN, "weight_pose": [0.0] * 6, "weight_velocity": [0.0] * 6,
-        "weight_cue_w": [1e5] * 3, "weight_w": [1e5] * 3},
+        "weight_cue_w": [1e5] * 3, "weight_w": [1e5] * 3, "reference_decay": [0.0] * 6,
+        "weight_cue_f": [252.0, 308.0, 0.0]},
         "run": {"limiter": {"margin": 0.005}}}}
 
 #: Keys that are labels, not parameters: recorded in the run's config.yaml, no effect.

@@ -9,8 +9,8 @@ pose ``[x, y, z, psi, theta, phi]``; positive phi drops the right wing), and on 
 excursion on the rotational axis (the tilt for a specific force), and the cue a pilot on
 the platform perceives (``pilot_cues`` of the commanded motion through the vestibular
 models), which must correlate positively with the aircraft's perceived cue.  (The onset of
-the translation is not checked: the LQ and MPC washouts may start a heave pulse the wrong
-way, expecting the cue to persist; see docs/testing.md.)  The sign of a sustained specific force's tilt
+the translation is not checked here: the LQ washout may start a heave pulse the wrong way,
+expecting the cue to persist; see docs/testing.md.  The MPC's heave onset is checked below.)  The sign of a sustained specific force's tilt
 is that of the gravity it borrows: ``f_y = -g cos(theta) sin(phi)`` needs ``phi < 0`` for a
 force to the right, ``f_x = g sin(theta)`` needs ``theta > 0`` for a forward one.
 
@@ -126,18 +126,49 @@ def test_a_single_axis_cue_moves_its_axis_the_right_way_and_no_other(kind, case,
     assert corr > 1e-3, (kind, case, corr)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 24 finding: with the default weights and the "
-                   "cue held over the horizon (no preview), the MPC answers a 1 s roll-rate "
-                   "pulse with a wrong-way roll (perceived correlation -0.2): the otolith "
-                   "term of the tilt outweighs the canal term; see docs/testing.md.  Issue "
-                   "21's tilt bounds forbid a wrong-way rate while the aircraft rolls faster "
-                   "than the tilt threshold: -0.006, the pulse's edges and the return left")
-def test_mpc_default_weights_give_a_roll_rate_cue_of_the_aircrafts_sign(platform):
-    wo = build_washout("mpc", DT, washout_params("mpc", {"deadline_ms": 1e4, "knots": 8}),
-                       platform)
-    f, w = _cues("roll")
-    res = wo.run(T, f, w)
-    felt = pilot_cues(res.pose, res.velocity, res.acceleration)
-    sim = VestibularModel(DT).perceive(felt.f - REST, felt.w).w[:, 0]
-    air = VestibularModel(DT).perceive(f - REST, w).w[:, 0]
-    assert (sim * air).sum() > 0.0
+@pytest.mark.parametrize("case, axis", [("roll", 0), ("pitch", 1)])
+def test_mpc_default_weights_give_a_rate_cue_of_the_aircrafts_sign(platform, case, axis):
+    """Issue 24's finding, fixed in issue 21 by fading the rate reference over the horizon
+    (``reference_decay``): held, a 1 s roll- or pitch-rate pulse looked to the MPC like a
+    rotation lasting the whole horizon, whose tilt's otolith cost outweighed the canal
+    term, and it answered with a wrong-way rotation (perceived correlation -0.006; -0.2
+    before the tilt bounds).  Faded at 2 /s, the default, the felt rate has the
+    aircraft's sign (+0.10); the held reference is checked to still give the wrong way, so
+    this test fails if the fade stops acting."""
+    def felt_correlation(params):
+        wo = build_washout("mpc", DT, washout_params("mpc", {"knots": 8, **params}),
+                           platform)
+        f, w = _cues(case)
+        res = wo.run(T, f, w)
+        felt = pilot_cues(res.pose, res.velocity, res.acceleration)
+        sim = VestibularModel(DT).perceive(felt.f - REST, felt.w).w[:, axis]
+        air = VestibularModel(DT).perceive(f - REST, w).w[:, axis]
+        return (sim * air).sum() / (air * air).sum()
+
+    assert felt_correlation({}) > 0.05
+    held = list(washout_params("mpc", {}).reference_decay)
+    held[3 + axis] = 0.0
+    assert felt_correlation({"reference_decay": tuple(held)}) < 0.0
+
+
+def test_mpc_heave_pulse_starts_and_peaks_the_right_way(platform):
+    """Issue 21: held over the horizon, a heave cue (which no platform can sustain: the
+    terminal rest fixes the plan's mean acceleration) gave the MPC nothing to gain from
+    its onset; it answered the pulled-up pulse by moving down (peak +0.26 m; +0.08 m
+    held at today's weights) and
+    amplified fast heave inputs (OMCT heave gain 6.7 at 15.8 rad/s, ``docs/omct.md``).
+    Faded (``reference_decay`` 1 /s on f_z, the default), the first move and the peak are
+    up (z < 0); the held reference is checked to still give the wrong way."""
+    def heave(params):
+        wo = build_washout("mpc", DT, washout_params("mpc", {"knots": 8, **params}),
+                           platform)
+        f, w = _cues("heave")
+        z = wo.run(T, f, w).pose[:, Z]
+        first = z[np.argmax(np.abs(z) > 1e-3 * np.abs(z).max())]
+        return first, z[np.argmax(np.abs(z))]
+
+    first, peak = heave({})
+    assert first < 0.0 and peak < 0.0, (first, peak)
+    held = list(washout_params("mpc", {}).reference_decay)
+    held[2] = 0.0
+    assert heave({"reference_decay": tuple(held)})[1] > 0.0

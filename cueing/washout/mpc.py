@@ -115,6 +115,7 @@ class MPCWashout:
         self.realtime = bool(realtime)
         self.problem = self._build_problem()
         self.grid = self.problem.grid
+        self._fade = np.exp(-np.outer(self.grid.tau - self.grid.h, self.params.reference_decay))
         self._lo, self._hi = (float(v) for v in self.platform.length_limits)
         self._fallback = Fallback(self)
         self._preview = None
@@ -212,12 +213,13 @@ class MPCWashout:
         return out
 
     def _reference(self, c_now):
-        """Aircraft cues over the horizon (N, 6): held, or the oracle preview."""
+        """Aircraft cues over the horizon (N, 6): held, or the oracle preview, each faded
+        by ``exp(-reference_decay tau_i)`` at the block starts ``tau_i``."""
         if not (self.params.preview and self._preview is not None):
-            return np.broadcast_to(c_now, (self.grid.n, 6))
+            return self._fade * c_now
         c_all = self._preview
         starts = np.rint((self.grid.tau - self.grid.h) / self.dt).astype(int)
-        return c_all[np.minimum(self._k + starts, len(c_all) - 1)]
+        return self._fade * c_all[np.minimum(self._k + starts, len(c_all) - 1)]
 
     def set_preview(self, t, f, w):
         """Oracle preview for offline profiles: the whole cue history t (N,), f, w (N, 3).

@@ -43,7 +43,7 @@ class MPCParams(BaseModel):
         "value in [0, 1e6]"))
     weight_w: Vec3 = Field((1000.0, 1000.0, 1000.0), description=(
         "weight on the perceived angular-velocity error (p, q, r), 1/((rad/s)^2 s)"))
-    weight_cue_f: Vec3 = Field((252.0, 308.0, 0.0), description=(
+    weight_cue_f: Vec3 = Field((252.0, 308.0, 20.0), description=(
         "weight on the specific-force error itself (simulator minus aircraft, unfiltered, "
         "at the block midpoints), 1/((m/s^2)^2 s)"))
     weight_cue_w: Vec3 = Field((789.0, 767.0, 1457.0), description=(
@@ -75,6 +75,12 @@ class MPCParams(BaseModel):
         "the whole step) is discarded and counted as late, and the fallback plan is "
         "executed; offline runs never look at the clock (their records do not depend on "
         "the machine's speed or load) and refuse the key when a run config gives it"))
+    reference_decay: Vec6 = Field((0.0, 0.0, 1.0, 2.0, 2.0, 0.0), description=(
+        "rate at which the aircraft cue the MPC tracks fades over the horizon, per cue axis "
+        "[fx, fy, fz, p, q, r], 1/s: block i tracks c(t_i) exp(-rate tau_i), tau_i its start "
+        "in the horizon; 0 tracks the cue unfaded (held, or previewed). A specific force "
+        "no platform can sustain (heave) held over the horizon leaves the plan nothing to "
+        "gain from an onset (the terminal rest fixes the mean acceleration), docs/mpc.md"))
     preview: bool = Field(False, description=(
         "use the oracle preview of set_preview over the horizon (offline profiles); "
         "False holds the current cue constant over the horizon"))
