@@ -15,6 +15,7 @@ __all__ = [
     "SERVO_NATURAL_FREQUENCY_HZ",
     "SERVO_DAMPING",
     "SERVO_DELAY",
+    "SERVO_SPEC_FRACTION",
     "SERVO_VELOCITY_LIMIT",
     "SERVO_ACCELERATION_LIMIT",
     "SERVO_LIMIT_MARGIN",
@@ -40,6 +41,9 @@ SERVO_SPEC = (3.074e-3, 8.726e-4)
 SERVO_NATURAL_FREQUENCY_HZ = 8.0
 SERVO_DAMPING = 0.7
 SERVO_DELAY = 0.005
+#: Default fraction of SERVO_SPEC the servo-rate stage keeps the servo's delay error
+#: ``|c1| v`` within (``limiter.servo_spec_fraction``, :mod:`cueing.motion.servo_rate`).
+SERVO_SPEC_FRACTION = 0.9
 #: Default actuator rate (m/s) and acceleration (m/s^2) limits, for a platform without
 #: Table I limits (with them, ``cueing.platform.actuators.actuator_limits`` derives them,
 #: adding ``SERVO_LIMIT_MARGIN`` (10 %) to what the Table I limits demand).

@@ -78,11 +78,13 @@ CONTEXT = {
     # ever solved, every frame brakes towards neutral
     ("mpc", ("brake_time",)): {"profile": "tilted", "washout": {
         "stroke_margin": 0.3, "stroke_margin_far": 0.3}},
-    # the servo overshoots the limiter's stop (10 mm at full speed) past a 5 mm margin
+    # the servo overshoots the limiter's stop (10 mm at full speed) past a 5 mm margin; with
+    # the servo-rate stage off (limiter.servo_spec_fraction 0): at its default the stage
+    # keeps these commands slow enough that the servo stops short of the end without it
     ("run", ("servo", "cushion")): {"profile": "stroke", "type": "mpc", "washout": {
         **_NO_STROKE_MARGIN, "weight_pose": [0.0] * 6, "weight_velocity": [0.0] * 6,
         "weight_cue_w": [1e5] * 3, "weight_w": [1e5] * 3},
-        "run": {"limiter": {"margin": 0.005}}}}
+        "run": {"limiter": {"margin": 0.005, "servo_spec_fraction": 0.0}}}}
 
 #: Keys that are labels, not parameters: recorded in the run's config.yaml, no effect.
 LABELS = {("classical", ("source",)): "the parameter set's citation"}

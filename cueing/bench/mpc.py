@@ -27,7 +27,8 @@ import numpy as np
 
 import aircraft
 
-from ..motion import Figure6Loop, Limiter, MotionBase, ServoParams
+from ..constants import SERVO_SPEC_FRACTION
+from ..motion import Figure6Loop, Limiter, MotionBase, ServoParams, ServoRate
 from ..platform import InverseTransformation, Platform
 from ..runs.plots import compare_figure, lengths_figure
 from ..runs.result import build_result
@@ -67,7 +68,8 @@ def _loop(platform, washout, dt):
     inverse = InverseTransformation(platform, iterations=1, predictor="none",
                                     check_stroke=False, frame_time=dt)
     return Figure6Loop(platform, washout, limiter, MotionBase(platform, dt, servo), None,
-                       inverse, feedback=True)
+                       inverse, feedback=True,
+                       servo_rate=ServoRate.for_servo(dt, servo, SERVO_SPEC_FRACTION))
 
 
 class Pacer:
@@ -99,7 +101,8 @@ def run_profile(platform, washout, cues, dt, paced: bool = False):
     if getattr(getattr(washout, "params", None), "preview", False):
         washout.set_preview(t, f, w)               # the oracle: the whole profile ahead
     record = loop.run(t, f, w, progress=Pacer(dt) if paced else None)
-    res = build_result(platform, t, f, w, record, dt=dt, limiter=loop.limiter)
+    res = build_result(platform, t, f, w, record, dt=dt, limiter=loop.limiter,
+                       servo_rate=loop.servo_rate)
     return res, len(loop.limiter.interventions)
 
 

@@ -17,7 +17,10 @@ feedback) on the seven shipped profiles (:data:`cueing.bench.mpc.PROFILES`), off
   specification (``RunResult.servo``: 1 = at the spec), and the axis;
 * ``fallbacks`` (the MPC's), ``false_rot``: frames of false rotational cues summed over
   p, q, r (:func:`false_rotation_frames`: perceived above the perception threshold with the
-  opposite sign, or where the aircraft's is below it), with their duration in s.
+  opposite sign, or where the aircraft's is below it), with their duration in s;
+* ``limiter``: the limiter's interventions; ``servo_rate``: the servo-rate stage's
+  (:mod:`cueing.motion.servo_rate`, at the default ``limiter.servo_spec_fraction``), in
+  axis-frames.
 """
 
 from __future__ import annotations
@@ -92,7 +95,8 @@ def washout_row(platform, name, kind, params, profile, dt=0.01, cues=None) -> di
             "servo_error_max": np.asarray(s["pose_error_max"]).tolist(),
             "fallbacks": int(summ.get("fallbacks", 0)),
             "false_rot_frames": int(false.sum()), "false_rot_s": float(false.sum() * dt),
-            "limiter": int(interventions)}
+            "limiter": int(interventions),
+            "servo_rate": int(res.limiter.get("servo_rate", {}).get("count", 0))}
 
 
 def washout_table(profiles=PROFILES, washouts=tuple(WASHOUT_SETS), dt=0.01,
@@ -116,7 +120,7 @@ def format_row(r) -> str:
     return (f"{r['profile']:20s} {r['washout']:15s} {r['tilt_deg_s']:6.2f} {axes} "
             f"{r['combined']:6.2f} {r['servo_ratio']:5.2f} {r['servo_axis']:>5s} "
             f"{r['fallbacks']:4d} {r['false_rot_frames']:5d} {r['false_rot_s']:6.2f} "
-            f"{r['limiter']:3d}")
+            f"{r['limiter']:3d} {r['servo_rate']:5d}")
 
 
 def format_table(rows) -> str:
@@ -124,10 +128,11 @@ def format_table(rows) -> str:
     head = (f"{'profile':20s} {'washout':15s} {'tilt':>6s} "
             + " ".join(f"{a:>5s}" for a in CUE_AXES)
             + f" {'comb':>6s} {'servo':>5s} {'axis':>5s} {'fb':>4s} {'false':>5s} "
-              f"{'s':>6s} {'lim':>3s}")
+              f"{'s':>6s} {'lim':>3s} {'rate':>5s}")
     lines = ["tilt: peak added roll/pitch rate, deg/s; score: RMS error / perception "
              "threshold per axis; servo: worst tracking error / spec; fb: fallbacks; "
-             "false: false rotational-cue frames (p+q+r) and s; lim: limiter interventions",
+             "false: false rotational-cue frames (p+q+r) and s; lim: limiter interventions; "
+             "rate: servo-rate stage interventions (axis-frames)",
              head] + [format_row(r) for r in rows]
     return "\n".join(lines)
 

@@ -28,7 +28,7 @@ from ..platform.batch import converge_batch, leg_lengths_batch
 from ..platform.inverse import _max_steps
 from ..washout.registry import batch_reason as washout_reason
 from ..washout.registry import batch_washouts
-from .batch_blocks import BatchInverse, BatchLimiter, BatchServo
+from .batch_blocks import BatchInverse, BatchLimiter, BatchServo, BatchServoRate
 from .batch_poses import PendingPoses
 from .loop import LoopRecord, limited_pose_error
 
@@ -106,6 +106,7 @@ class BatchLoop:
             lp._start(F[b, 0], W[b, 0])
         lps = self.loops
         self.washout = batch_washouts([lp.washout for lp in lps])
+        self.rate = BatchServoRate([lp.servo_rate for lp in lps], [lp._last_cmd for lp in lps])
         self.limiter = BatchLimiter([lp.limiter for lp in lps])
         self.servo = None if lps[0].servo is None else BatchServo([lp.servo for lp in lps])
         self.inverse = BatchInverse([lp.inverse for lp in lps])
@@ -186,8 +187,9 @@ class BatchLoop:
         self._pending.drop(b, k)
         if k < self._k:
             cut = round(float(self._t[k]), 9)
-            ivs = self.loops[b].limiter.interventions
-            ivs[:] = [iv for iv in ivs if iv.t <= cut]
+            for block in (self.loops[b].limiter, self.loops[b].servo_rate):
+                ivs = [] if block is None else block.interventions
+                ivs[:] = [iv for iv in ivs if iv.t <= cut]
         if parked:
             return
         mask = np.zeros(self.B, dtype=bool)
@@ -196,6 +198,7 @@ class BatchLoop:
         L0 = self.platform.neutral_lengths
         self.washout.park(mask)
         self.limiter.park(mask, L0)
+        self.rate.park(mask, neutral)
         if self.servo is not None:
             self.servo.park(mask, L0[None])
         self.inverse.park(mask, neutral)
@@ -217,7 +220,7 @@ class BatchLoop:
             self._advance_poses(k, ride)
         est = pose_est - neutral
         pose = self.washout.step(f, w, est if self.feedback else None)
-        pose_req = neutral + pose
+        pose_req = self.rate.step(neutral + pose, t)
         L_req = leg_lengths_batch(*self.platform.frame_arrays, pose_req)          # eq. (3)
         bad = ~np.isfinite(L_req).all(1) & (self._done > k)
         for b in np.flatnonzero(bad):

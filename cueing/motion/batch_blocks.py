@@ -1,7 +1,8 @@
-"""The limiter, the servo and the real-time inverse over a leading case axis (B, 6).
+"""The servo-rate stage, the limiter, the servo and the real-time inverse over a leading
+case axis (B, 6).
 
 Each batch block reads the state of B per-case blocks that have been reset at their own
-start (:class:`~cueing.motion.limiter.Limiter`, :class:`~cueing.motion.servo.MotionBase`,
+start (:class:`~cueing.motion.servo_rate.ServoRate`, :class:`~cueing.motion.limiter.Limiter`, :class:`~cueing.motion.servo.MotionBase`,
 :class:`~cueing.platform.inverse.InverseTransformation`) and then steps all B cases per
 frame, the same arithmetic as the per-case ``step`` (their docstrings give it) written on
 arrays.  A case whose frame fails is reported in a boolean mask with its exception, never
@@ -15,9 +16,11 @@ import numpy as np
 from ..errors import ConvergenceError, SingularJacobianError
 from ..platform.batch import newton_step_batch, pivot_order
 from ..platform.inverse import PREDICTORS, _max_steps
+from ..constants import POSE_AXES
 from .limiter import Intervention, braking_distance, stop_rate
+from .servo_rate import RateIntervention, _rate_step
 
-__all__ = ["BatchLimiter", "BatchServo", "BatchInverse"]
+__all__ = ["BatchServoRate", "BatchLimiter", "BatchServo", "BatchInverse"]
 
 
 def _per_case(values):
@@ -43,6 +46,49 @@ def _cases(bad):
     out = np.zeros(bad.shape[0], dtype=bool)
     out[np.flatnonzero(bad) // 6] = True
     return out
+
+
+class BatchServoRate:
+    """B :class:`~cueing.motion.servo_rate.ServoRate` s (a case without the stage, None,
+    has the bound +inf: its request passes as is); interventions are appended to each
+    case's own list.  ``ServoRate.step`` on (B, 6) arrays (:func:`_rate_step`): the same
+    floats."""
+
+    def __init__(self, stages, poses):
+        cases = self.cases = list(stages)
+        on = [x for x in cases if x is not None]
+        self.dt = on[0].dt if on else 1.0
+        self.bound = np.array([np.full(6, np.inf) if x is None else x.bound for x in cases])
+        self.g = np.array([[0.0 if x is None else x.g] for x in cases])
+        self.keep = np.array([[1.0 if x is None else x.keep] for x in cases])
+        self.pose = np.array([p if x is None else x.pose for x, p in zip(cases, poses)],
+                             dtype=float)
+        self.request = self.pose.copy()
+        self.rate = np.array([np.zeros(6) if x is None else x.rate for x in cases])
+
+    def step(self, pose, t):
+        """Requested poses (B, 6), absolute -> the commands (B, 6)."""
+        x, v, g, dt = self.pose, self.rate, self.g, self.dt
+        lag = self.request - x
+        self.request = pose
+        w = (pose - x) / dt
+        if not lag.any() and not ((w < (g * v - self.bound) / (1.0 + g))
+                                  | (w > (g * v + self.bound) / (1.0 + g))).any():
+            self.pose, self.rate = pose, w
+            return pose
+        out, over = _rate_step(pose, x, v, lag, self.bound, g, self.keep, dt)
+        if over.any():
+            t = round(float(t), 9)
+            for j, i in zip(*(a.tolist() for a in np.nonzero(over))):
+                self.cases[j].interventions.append(RateIntervention(
+                    t, POSE_AXES[i], float(pose[j, i]), float(out[j, i])))
+        self.pose, self.rate = out, (out - x) / dt
+        return out
+
+    def park(self, mask, pose):
+        self.pose[mask] = pose
+        self.request[mask] = pose
+        self.rate[mask] = 0.0
 
 
 class BatchLimiter:

@@ -5,7 +5,9 @@ Frame k, at time t_k (the order of a real-time motion program):
 1. sensors read the actuators: ``L_meas_k`` from the actual lengths ``L_act(t_k)``;
 2. the inverse transformation turns them into the pose estimate ``est_k`` (eq. 10);
 3. the washout takes the aircraft cues of t_k, with ``est_k`` fed back, and requests a pose;
-4. the extension transformation (eq. 3) and the limiter give the commanded lengths;
+4. the servo-rate stage (:mod:`cueing.motion.servo_rate`, when on) bounds the request's
+   rate to what the servo tracks within its spec; the extension transformation (eq. 3) and
+   the limiter give the commanded lengths;
 5. the servo moves towards them during the frame, reaching ``L_act(t_k+1)``.
 
 So a row of the record holds the state of the base *at* t_k and the command issued then,
@@ -28,6 +30,7 @@ from ..platform.inverse import InverseTransformation, solve_pose
 from ..validation import check_array
 from .limiter import Limiter
 from .servo import MotionBase, Potentiometers
+from .servo_rate import ServoRate
 
 __all__ = ["Figure6Loop", "LoopRecord", "LOOP_SIGNALS", "LOOP_COLUMNS", "RESERVED_SIGNALS",
            "command_pose", "limited_pose_error"]
@@ -155,11 +158,15 @@ class Figure6Loop:
         None: a converged inverse (tol 1e-12) instead of the real-time one.
     feedback : bool
         Feed the inverse's estimate back to the washout (Figure 6); False runs open loop.
+    servo_rate : ServoRate or None
+        The rate bound on the washout's pose request (``limiter.servo_spec_fraction``);
+        None: off.
     """
 
     def __init__(self, platform, washout, limiter: Limiter, servo: MotionBase | None = None,
                  sensors: Potentiometers | None = None,
-                 inverse: InverseTransformation | None = None, feedback: bool = True):
+                 inverse: InverseTransformation | None = None, feedback: bool = True,
+                 servo_rate: ServoRate | None = None):
         self.platform = platform
         self.washout = washout
         self.limiter = limiter
@@ -167,6 +174,7 @@ class Figure6Loop:
         self.sensors = sensors
         self.inverse = inverse
         self.feedback = feedback
+        self.servo_rate = servo_rate
         self._geom = platform.frame_arrays                     # (upper_h, lower) for the frame path
 
     def _command_pose(self, pose_req, lengths_cmd):
@@ -190,6 +198,8 @@ class Figure6Loop:
             self.servo.reset(L0)
         if self.inverse is not None:
             self.inverse.reset(trim)
+        if self.servo_rate is not None:
+            self.servo_rate.reset(trim)
         self._L_act = L0                              # ideal base: the last command
         self._last_cmd = trim
         return trim
@@ -264,6 +274,8 @@ class Figure6Loop:
         est = pose_est - neutral
         out = self.washout.step(f, w, est if self.feedback else None)
         pose_req = neutral + out.pose
+        if self.servo_rate is not None:
+            pose_req = self.servo_rate.step(pose_req, t)
         L_req = kin.leg_lengths_single(*self._geom, pose_req)        # eq. (3)
         L_cmd = self.limiter.step(L_req, t)
         pose_cmd = self._command_pose(pose_req, L_cmd) if self.limiter.limited else pose_req

@@ -92,7 +92,8 @@ def _result(prep, record):
         error = (f"{type(exc).__name__} at t = {t[min(record.completed, t.size - 1)]:.4f} s: "
                  f"{exc}")
     return build_result(platform, t, f, w, record, dt=cfg.dt, r_pilot=cfg.pilot.offset,
-                        limiter=loop.limiter, warnings=warnings, error=error)
+                        limiter=loop.limiter, warnings=warnings, error=error,
+                        servo_rate=loop.servo_rate)
 
 
 def _run_alone(prep, reason):

@@ -15,7 +15,7 @@ from aircraft import replay
 
 from ..budget import check_frames
 from ..errors import ConfigError, CueingError
-from ..motion import Figure6Loop, Limiter, MotionBase, Potentiometers, ServoParams
+from ..motion import Figure6Loop, Limiter, MotionBase, Potentiometers, ServoParams, ServoRate
 from ..platform import InverseTransformation, Platform
 from ..washout import build_washout
 from .config import RunConfig
@@ -142,7 +142,7 @@ def check_offline(cfg: RunConfig) -> None:
 
 
 def build_loop(cfg: RunConfig, platform: Platform, realtime: bool = False) -> Figure6Loop:
-    """Washout, limiter, servo, sensors and inverse as the config says.
+    """Washout, servo-rate stage, limiter, servo, sensors and inverse as the config says.
 
     ``realtime`` (``cueing live``): the washout's wall-clock deadline counts
     (``MPCWashout.realtime``); offline (the default) a key that acts only in real time is
@@ -172,5 +172,7 @@ def build_loop(cfg: RunConfig, platform: Platform, realtime: bool = False) -> Fi
     inverse = None if inv.converged else InverseTransformation(
         platform, iterations=inv.iterations, predictor=inv.predictor, check_stroke=False,
         frame_time=dt)
+    # what the servo tracks within its spec (docs/servo.md): of the run's servo, ideal or not
+    rate = ServoRate.for_servo(dt, params, cfg.limiter.servo_spec_fraction)
     return Figure6Loop(platform, washout, limiter, servo, sensors, inverse,
-                       feedback=cfg.feedback)
+                       feedback=cfg.feedback, servo_rate=rate)

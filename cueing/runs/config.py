@@ -19,7 +19,8 @@ from pydantic_core import PydanticCustomError
 
 from ..configtypes import (Choice, Flag, Model, Number, Text, Vector, Whole, short,
                            validate_model)
-from ..constants import SERVO_DAMPING, SERVO_DELAY, SERVO_NATURAL_FREQUENCY_HZ
+from ..constants import (SERVO_DAMPING, SERVO_DELAY, SERVO_NATURAL_FREQUENCY_HZ,
+                         SERVO_SPEC_FRACTION)
 from ..platform import PREDICTORS
 from ..washout import WASHOUTS, washout_params
 from ..yamlio import load_yaml
@@ -74,6 +75,10 @@ class LimiterConfig(Model):
     """The length-space limiter between washout and servo."""
 
     margin: Number(0.0, 0.5, description="distance kept from each end of the stroke, m") = 0.01
+    servo_spec_fraction: Number(0.0, 1.0, optional=True, description=(
+        "the servo-rate stage (docs/servo.md): each pose axis of the washout's request is "
+        "rate-limited so that the servo's delay error |c1| v stays within this fraction of "
+        "the servo specification (3.074 mm, 0.8726 mrad); 0 or null: off")) = SERVO_SPEC_FRACTION
 
 
 class PilotConfig(Model):

@@ -14,6 +14,7 @@ from ..signals import NamedSignals
 from ..platform.inverse import solve_pose
 from ..perception.metrics import _jsonable, cueing_metrics
 from ..perception.pilot_cues import pilot_cues
+from ..motion.servo_rate import rate_summary
 from ..constants import CUE_AXES, LEG_NAMES, POSE_AXES, SERVO_SPEC
 
 __all__ = ["RunResult", "SIGNAL_COLUMNS", "build_result", "servo_lag"]
@@ -190,7 +191,8 @@ def _measurement_warnings(platform, meas, warnings):
 
 
 def build_result(platform, cues_t, ac_f, ac_w, record, *, dt, r_pilot=(0.0, 0.0, 0.0),
-                 limiter=None, warnings=(), error=None, max_listed: int = 1000) -> RunResult:
+                 limiter=None, warnings=(), error=None, max_listed: int = 1000,
+                 servo_rate=None) -> RunResult:
     """Turn a :class:`cueing.motion.LoopRecord` into a :class:`RunResult`.
 
     The record's signals, the loop's (``req``, ``cmd``, ``cmd_L``, ``act_L``, ``meas_L``,
@@ -199,7 +201,9 @@ def build_result(platform, cues_t, ac_f, ac_w, record, *, dt, r_pilot=(0.0, 0.0,
     truth ``act``, the converged pose of the actual lengths, and from it the simulator cues
     ``sim`` by central differences (:func:`numpy.gradient`) and
     :func:`cueing.perception.pilot_cues.pilot_cues`.  ``summary.json`` lists the first
-    ``max_listed`` limiter interventions (all are in ``RunResult.interventions``).
+    ``max_listed`` limiter interventions (all are in ``RunResult.interventions``) and, with
+    the servo-rate stage ``servo_rate`` (:class:`cueing.motion.ServoRate`), its summary as
+    ``limiter["servo_rate"]`` (:func:`cueing.motion.servo_rate.rate_summary`).
     """
     n = record.completed
     sl = slice(0, n)
@@ -227,6 +231,10 @@ def build_result(platform, cues_t, ac_f, ac_w, record, *, dt, r_pilot=(0.0, 0.0,
         res.interventions = [r for r in limiter.interventions if r.t <= t_last]
         res.limiter = {**limiter.summary(), "listed": min(len(res.interventions), max_listed),
                        "interventions": [r.as_dict() for r in res.interventions[:max_listed]]}
+    if servo_rate is not None:
+        t_last = float(record.t[n - 1]) if n else -np.inf
+        res.limiter["servo_rate"] = rate_summary(
+            [r for r in servo_rate.interventions if r.t <= t_last], servo_rate.bound)
     ns = record.frame_ns[sl]
     if n:
         res.timing = {"frame_us_median": float(np.median(ns)) / 1e3,

@@ -74,6 +74,7 @@ def run_prepared(cfg, platform, cues, loop, warnings, progress=None, after_loop=
                  f"{bounded(exc)}")
     with np.errstate(all="ignore"):     # a metric that overflows is reported as null
         result = build_result(platform, t, f, w, record, dt=cfg.dt, r_pilot=cfg.pilot.offset,
-                              limiter=loop.limiter, warnings=warnings, error=error)
+                              limiter=loop.limiter, warnings=warnings, error=error,
+                              servo_rate=loop.servo_rate)
     result.washout = loop.washout.summary()
     return result
