@@ -4,8 +4,9 @@ In one process, at ``dt`` = 0.01 s on the Langley base, for every benchmark prof
 (takeoff, landing, turn, pitch doublet, engine failure, turbulence, the JSBSim c172p
 takeoff):
 
-1. the Figure 6 loop of the default run (limiter with a 0.01 m margin, 8 Hz servo with a
-   5 ms delay, one-iteration inverse, feedback) with the MPC washout, paced in real time by
+1. the Figure 6 loop of the default run (the servo-rate stage at ``SERVO_SPEC_FRACTION``,
+   limiter with a 0.01 m margin, 8 Hz servo with a 5 ms delay, one-iteration inverse,
+   feedback) with the MPC washout, paced in real time by
    default: the wall time of every washout step, fallbacks, predicted or executed lengths
    outside the stroke, limiter interventions and the cueing metrics;
 2. the same loop with the classical washout (SIMONA set) for the perceived-motion RMS error;

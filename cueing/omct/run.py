@@ -42,7 +42,8 @@ __all__ = ["OMCTPoint", "OMCTResponse", "OMCTResult", "run_omct", "measure_point
 class OMCTPoint:
     """One test at one frequency: the input ``amplitude`` (rad or m/s^2), the response
     ``H`` (complex, dimensionless), whether it ``settled`` (``drift``: the relative change of
-    ``H`` between the two fit blocks), the limiter's ``interventions``, the criterion
+    ``H`` between the two fit blocks), the limiter's ``interventions`` (its actuator-frames
+    and its servo-rate stage's pose-axis frames, :mod:`cueing.motion.servo_rate`), the criterion
     ``band`` and ``passed`` (None where the criterion has no band), and ``error`` (a frame
     failed: the message)."""
 
@@ -162,7 +163,8 @@ def point_warnings(test, pt, settle_time: float, tolerance: float) -> list:
     if pt.error:
         out.append(f"{where}: the run failed: {pt.error}")
     if pt.interventions:
-        out.append(f"{where}: the limiter intervened in {pt.interventions} actuator-frames; "
+        out.append(f"{where}: the limiter intervened in {pt.interventions} actuator-frames "
+                   f"(or pose-axis frames of its servo-rate stage); "
                    f"the response is that of the limited platform (lower --scale to stay "
                    f"inside the limits)")
     if not pt.error and not pt.settled:
@@ -196,8 +198,10 @@ def measure_point(loop, test, omega, amplitude, *, settle_time=20.0, fit_time=5.
     t = np.arange(n) * dt
     f, w = input_histories(test, omega, amplitude, t, fade=0.5 * settle_time)
     record = loop.run(t, f, w)
+    stage = loop.servo_rate                     # limiter.servo_spec_fraction: it limits too
     pt = OMCTPoint(test.key, float(omega), float(amplitude),
-                   interventions=len(loop.limiter.interventions))
+                   interventions=len(loop.limiter.interventions)
+                   + (0 if stage is None else len(stage.interventions)))
     if record.error is not None:
         pt.error = f"{type(record.error).__name__} at frame {record.completed}: " \
                    f"{bounded(record.error)}"

@@ -172,7 +172,8 @@ def build_loop(cfg: RunConfig, platform: Platform, realtime: bool = False) -> Fi
     inverse = None if inv.converged else InverseTransformation(
         platform, iterations=inv.iterations, predictor=inv.predictor, check_stroke=False,
         frame_time=dt)
-    # what the servo tracks within its spec (docs/servo.md): of the run's servo, ideal or not
-    rate = ServoRate.for_servo(dt, params, cfg.limiter.servo_spec_fraction)
+    # what the servo tracks within its spec (docs/servo.md); an ideal base tracks anything
+    rate = None if servo is None else ServoRate.for_servo(dt, params,
+                                                          cfg.limiter.servo_spec_fraction)
     return Figure6Loop(platform, washout, limiter, servo, sensors, inverse,
                        feedback=cfg.feedback, servo_rate=rate)
