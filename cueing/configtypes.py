@@ -279,9 +279,21 @@ def _pydantic_message(kind: str, ctx: dict, msg: str, value) -> str:
     return f"{msg}; found {found}"
 
 
-def config_error_from(exc: ValidationError, *, file=None, prefix: str = "") -> ConfigError:
+def _allowed_at(model, loc) -> str:
+    """The keys a pydantic ``model`` allows at the mapping ``loc`` (a key path below it),
+    sorted and joined ('' where the path leaves the nested models)."""
+    for key in loc:
+        field = getattr(model, "model_fields", {}).get(key) if isinstance(key, str) else None
+        model = getattr(field, "annotation", None)
+    fields = getattr(model, "model_fields", None) if isinstance(model, type) else None
+    return ", ".join(sorted(fields)) if fields else ""
+
+
+def config_error_from(exc: ValidationError, *, file=None, prefix: str = "",
+                      model=None) -> ConfigError:
     """The first error of a pydantic ``ValidationError`` as a :class:`ConfigError` naming the
-    file, the key path, the value found and what is allowed."""
+    file, the key path, the value found and what is allowed (for an unknown key of a nested
+    pydantic ``model``, its allowed keys)."""
     err = exc.errors(include_url=False)[0]
     loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith("function")))
     kind, ctx = err["type"], err.get("ctx") or {}
@@ -297,7 +309,9 @@ def config_error_from(exc: ValidationError, *, file=None, prefix: str = "") -> C
     elif kind == "missing":
         message, value = "missing required key", None
     elif kind == "extra_forbidden" and loc:
-        message = f"unknown key {short(loc[-1])}"
+        allowed = _allowed_at(model, loc[:-1])
+        message = f"unknown key {short(loc[-1])}" + (f"; allowed keys: {allowed}"
+                                                      if allowed else "")
     elif kind in ("number", "range", "whole", "flag", "choice", "array", "mapping", "text") \
             or kind.startswith("cueing_"):
         message = err["msg"]
@@ -311,6 +325,6 @@ def validate_model(model: type[BaseModel], data, *, file=None, prefix: str = "")
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        raise config_error_from(exc, file=file, prefix=prefix) from None
+        raise config_error_from(exc, file=file, prefix=prefix, model=model) from None
     except RecursionError:
         raise ConfigError("nested too deeply to read", file=file, key=prefix or None) from None

@@ -25,7 +25,7 @@ from ..runs.config import config_from_dict
 from ..yamlio import load_yaml
 
 __all__ = ["Study", "expand_cases", "set_path", "run_task", "case_row", "ROW_METRICS",
-           "perceived_error", "feasible", "pareto_front"]
+           "perceived_error", "feasible", "false_rotation_frames", "pareto_front"]
 
 #: Metric columns of a row, after case, profile and the parameters: ``objective`` is the
 #: value of the objective's score, ``score`` its name (``study_file.SCORES``); both scores
@@ -36,7 +36,8 @@ ROW_METRICS = (["objective", "score", "perceived_error", "threshold_score", "fea
                + [f"peak_{a}" for a in CUE_AXES] + [f"corr_{a}" for a in CUE_AXES]
                + ["stroke_fraction", "min_stroke_margin", "interventions",
                   "interventions_velocity", "interventions_acceleration",
-                  "interventions_stroke", "tilt_rate_exceedances", "servo_within_spec",
+                  "interventions_stroke", "tilt_rate_exceedances", "false_rotation_frames",
+                  "servo_within_spec",
                   "frames", "batched", "fallback", "washout_fallbacks", "error"])
 
 
@@ -128,7 +129,8 @@ class Study:
             key = exc.key or ""
             hit = next((p for p in params if key == p or key.startswith(p + ".")
                         or p.startswith(key + ".")), None)
-            where = (f"vary.{hit}" if hit else f"profiles.{profile}.{key}"
+            root = "vary" if hasattr(self.spec, "vary") else "params"   # sweep or tune file
+            where = (f"{root}.{hit}" if hit else f"profiles.{profile}.{key}"
                      if key.split(".")[0] in overlay else f"base.{key}")
             raise ConfigError(exc.detail, file=self.file, key=where.rstrip("."),
                               value=exc.value) from None
@@ -172,10 +174,23 @@ def perceived_error(rms, weights) -> float:
 
 
 def feasible(row, objective) -> bool:
-    """No error, at most ``max_interventions``, the smallest margin above the bound."""
+    """No error, at most ``max_interventions``, the smallest margin above the bound and,
+    when ``max_false_rotation`` is set (not None), at most that many false rotational-cue
+    frames."""
+    cap = objective.get("max_false_rotation")
     return (not row.get("error") and row.get("interventions") is not None
             and row["interventions"] <= objective["max_interventions"]
-            and row["min_stroke_margin"] >= objective["min_stroke_margin"])
+            and row["min_stroke_margin"] >= objective["min_stroke_margin"]
+            and (cap is None or row["false_rotation_frames"] <= cap))
+
+
+def false_rotation_frames(metrics) -> int:
+    """False rotational-cue frames of a run, summed over p, q, r: the canal model's
+    perceived rate above the perception threshold opposite to the aircraft's, or while the
+    aircraft's is below it (``samples`` + ``spurious_samples`` of
+    :func:`cueing.perception.metrics.false_cues`, the run's ``metrics.false_cues``)."""
+    fc = metrics.false_cues
+    return int(np.sum(fc["samples"][3:]) + np.sum(fc["spurious_samples"][3:]))
 
 
 def case_row(outcome, weights, objective) -> dict:
@@ -210,6 +225,7 @@ def case_row(outcome, weights, objective) -> dict:
             row["stroke_fraction"] = float(np.max(m.workspace.stroke_fraction))
             row["min_stroke_margin"] = m.workspace.min_margin_overall
             row["tilt_rate_exceedances"] = (m.tilt_rate or {}).get("samples")
+            row["false_rotation_frames"] = false_rotation_frames(m)
     row["feasible"] = feasible(row, objective)
     return row
 

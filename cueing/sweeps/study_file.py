@@ -98,8 +98,9 @@ def _check_range(kind, value):
 
 class Objective(Model):
     """What a good case is: a small ``score`` (:data:`SCORES`; the threshold score by
-    default), no limiter intervention and a smallest stroke margin above
-    ``min_stroke_margin`` (``docs/sweeps.md``).  ``weights`` belong to ``weighted_rms`` and
+    default), no limiter intervention, a smallest stroke margin above
+    ``min_stroke_margin`` and, when ``max_false_rotation`` is set, at most that many
+    false rotational-cue frames (``docs/sweeps.md``).  ``weights`` belong to ``weighted_rms`` and
     are refused with the threshold score, whose axes are combined only as dimensionless
     numbers."""
 
@@ -110,6 +111,10 @@ class Objective(Model):
                                                "weighted_rms, merged over the defaults")
     max_interventions: Whole(0, description="limiter interventions allowed per run") = 0
     min_stroke_margin: Number(0.0, 1.0, description="smallest stroke margin allowed, m") = 0.02
+    max_false_rotation: Whole(0, description="false rotational-cue frames allowed per run "
+                              "(p, q, r summed: perceived above the threshold opposite to "
+                              "the aircraft's, or while the aircraft's is below it); null: "
+                              "no bound") | None = None
 
     @model_validator(mode="after")
     def _axes(self):

@@ -58,15 +58,19 @@ def score(rows, objective) -> dict:
     """A trial's objective and constraints from its rows (one per profile).
 
     ``constraints`` are <= 0 when met: the worst excess of interventions over the allowed
-    number, and the worst shortfall of the stroke margin (m); a failed run violates both.
+    number, the worst shortfall of the stroke margin (m) and the worst excess of false
+    rotational-cue frames over ``max_false_rotation`` (0 when it is None: no bound); a
+    failed run violates all three.
     """
     if any(r.get("objective") is None for r in rows):
-        return {"objective": None, "constraints": [1.0, 1.0], "feasible": False}
+        return {"objective": None, "constraints": [1.0, 1.0, 1.0], "feasible": False}
     err = sum(r["objective"] for r in rows) / len(rows)
     over = max(r["interventions"] - objective["max_interventions"] for r in rows)
     short = max(objective["min_stroke_margin"] - r["min_stroke_margin"] for r in rows)
-    return {"objective": err, "constraints": [float(over), float(short)],
-            "feasible": over <= 0 and short <= 0}
+    cap = objective.get("max_false_rotation")
+    false = 0 if cap is None else max(r["false_rotation_frames"] - cap for r in rows)
+    return {"objective": err, "constraints": [float(over), float(short), float(false)],
+            "feasible": over <= 0 and short <= 0 and false <= 0}
 
 
 def _base_values(study, paths):
@@ -81,6 +85,9 @@ def _base_values(study, paths):
         node = {"washout": {"params": params}} if keys[:2] == ["washout", "params"] else data
         for k in keys:
             node = node.get(k) if isinstance(node, dict) else None
+        if isinstance(node, dict):                   # a section, not one value: refused
+            raise ConfigError(f"names a section (keys {', '.join(node)}); expected the key "
+                              "path of one value", file=study.file, key=f"params.{p}")
         out[p] = node
     return out
 
@@ -121,6 +128,7 @@ def _search(spec, study, executor, progress):
             if new_api:
                 trial.set_constraint("interventions_excess", s["constraints"][0])
                 trial.set_constraint("margin_shortfall", s["constraints"][1])
+                trial.set_constraint("false_rotation_excess", s["constraints"][2])
             value = s["objective"] if s["objective"] is not None else 1e9
             study_o.tell(trial, value)
             history.append({"trial": len(history), **params, **s})
@@ -147,7 +155,10 @@ def _params_yaml(spec, study, best) -> str:
     head = (f"# Tuned by cueing tune ({spec.name}), objective.score: {spec.objective.score}\n"
             f"# = {spec.objective.label}: {best['objective']:.4g}\n"
             f"# (mean over {', '.join(n for n, _ in study.profiles)}), no limiter "
-            f"intervention, stroke margin >= {spec.objective.min_stroke_margin:g} m on each.\n"
+            f"intervention, stroke margin >= {spec.objective.min_stroke_margin:g} m"
+            + ("" if spec.objective.max_false_rotation is None else
+               f", at most {spec.objective.max_false_rotation} false rotational-cue frames")
+            + " on each.\n"
             "# Paste the washout section into a run config.\n")
     return head + yaml.safe_dump({**section, **other}, sort_keys=False)
 
@@ -176,7 +187,7 @@ def _write_history(path, history, keys, score):
     buf = io.StringIO()
     out = csv.writer(buf, lineterminator="\n")
     cols = ["trial", *keys, "objective", "score", "feasible", "interventions_excess",
-            "margin_shortfall"]
+            "margin_shortfall", "false_rotation_excess"]
     out.writerow(cols)
     for h in history:
         out.writerow([h["trial"], *[h[k] for k in keys], "" if h["objective"] is None else
