@@ -204,7 +204,7 @@ def _text(spec, best, table, base):
                                  f"{base if base is None else round(base, 4)})")]
     if table:
         lines.append(f"{'profile':20s} {'base':>10s} {'tuned':>10s}   ({score}; * = "
-                     "limiter or margin violated)")
+                     "limiter, margin or false-rotation bound violated)")
         for t in table:
             cells = [(f"{t[k]:.4g}" if t.get(k) is not None else "failed")
                      + ("" if t.get(f"{k} ok") else "*") for k in ("base", "tuned")]
