@@ -359,21 +359,3 @@ def test_no_lq_solution_is_the_same_error_whichever_way_the_solver_rounds(monkey
     with pytest.raises(ConfigError, match="washout.params.surge_pitch: the LQ design has no "
                                           "stabilising solution"):
         OptimalWashout(DT)
-
-
-def test_a_partial_sway_roll_mapping_keeps_the_sway_roll_defaults():
-    """The sway-roll channel's defaults differ from the surge-pitch channel's (the class's):
-    a mapping that sets one of its keys keeps its own others, however the params are given
-    (a dict to the washout, the registry's merge over the defaults, the schema's default)."""
-    from cueing.washout import washout_params
-    from cueing.washout.optimal import SWAY_ROLL_DEFAULTS
-
-    full = OptimalParams().sway_roll.model_dump()
-    assert SWAY_ROLL_DEFAULTS and all(full[k] == v for k, v in SWAY_ROLL_DEFAULTS.items())
-    assert full != OptimalParams().surge_pitch.model_dump()
-    given = {"sway_roll": {"w_f": 2.0}}
-    assert OptimalParams.model_validate(given).sway_roll.model_dump() == {**full, "w_f": 2.0}
-    assert OptimalWashout(params=given).params.sway_roll.model_dump() == {**full, "w_f": 2.0}
-    assert washout_params("optimal", given).sway_roll.model_dump() == {**full, "w_f": 2.0}
-    schema = OptimalParams.model_json_schema()
-    assert schema["properties"]["sway_roll"]["default"] == full

@@ -2,8 +2,9 @@
 # = threshold score (RMS cue error / perception threshold, RMS over the six axes; dimensionless): 4.261
 # (mean over takeoff, landing, turn, turbulence, engine_failure, pitch_doublet), no limiter intervention, stroke margin >= 0.02 m, at most 0 false rotational-cue frames on each.
 # Paste the washout section into a run config.
-# The shipped defaults of cueing.washout.optimal (OptimalParams) are these values rounded to
-# three significant figures (docs/washout.md, "Weights and bandwidths").
+# Not the shipped defaults of cueing.washout.optimal: with these weights feedback through a
+# 2 Hz servo raises the engine failure's p and q errors (docs/washout.md, "Weights and
+# bandwidths"); `python -m cueing.bench.washout_table --washouts optimal_tuned` runs them.
 washout:
   type: optimal
   params:

@@ -39,15 +39,19 @@ from ..washout import build_washout, washout_params
 from ..yamlio import load_yaml
 from .mpc import PROFILES, profile_cues, run_profile
 
-__all__ = ["WASHOUT_SETS", "false_rotation_frames", "washout_row", "washout_table", "format_table", "main"]
+__all__ = ["WASHOUT_SETS", "TUNED", "false_rotation_frames", "washout_row", "washout_table", "format_table", "main"]
 
-TUNED = Path(__file__).resolve().parents[2] / "configs" / "tune" / "classical_langley_best.yaml"
+_TUNE = Path(__file__).resolve().parents[2] / "configs" / "tune"
+#: The tuned sets (``cueing tune``'s best, ``docs/sweeps.md``, ``docs/washout.md``) per type.
+TUNED = {"classical": _TUNE / "classical_langley_best.yaml",
+         "optimal": _TUNE / "optimal_langley_best.yaml"}
 
-#: The washouts of the table: name -> (type, params or a loader of them).
+#: The washouts of the table: name -> (type, params or "tuned": the type's TUNED file).
 WASHOUT_SETS = {
     "classical": ("classical", None),
     "classical_tuned": ("classical", "tuned"),
     "optimal": ("optimal", None),
+    "optimal_tuned": ("optimal", "tuned"),
     "adaptive": ("adaptive", None),
     "mpc": ("mpc", None),
 }
@@ -55,7 +59,7 @@ WASHOUT_SETS = {
 
 def _params(kind, params):
     if params == "tuned":
-        params = load_yaml(TUNED)["washout"]["params"]
+        params = load_yaml(TUNED[kind])["washout"]["params"]
     return washout_params(kind, params)
 
 

@@ -26,7 +26,7 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field
 
 from ..lti import DiscreteLTI, discretize, stack
 from ..perception import CANAL_SETS, OTOLITH_SETS, canal_tf, otolith_tf
@@ -37,7 +37,7 @@ from . import optimal_design as od
 from .base import WashoutOutput, WashoutResult, check_cue, check_history
 
 __all__ = ["OptimalWashout", "OptimalParams", "CoupledChannelParams", "HeaveParams",
-           "YawParams", "SWAY_ROLL_DEFAULTS"]
+           "YawParams"]
 
 _CFG = ConfigDict(extra="forbid", frozen=True)
 _W = "weight on "
@@ -53,30 +53,27 @@ def _bandwidth(default, what):
 
 
 class CoupledChannelParams(BaseModel):
-    """Surge-pitch or sway-roll channel: input conditioning, LQ weights, noise bandwidths.
-
-    The defaults are the surge-pitch channel's; the sway-roll channel's differ by
-    :data:`SWAY_ROLL_DEFAULTS`."""
+    """Surge-pitch or sway-roll channel: input conditioning, LQ weights, noise bandwidths."""
 
     model_config = _CFG
-    gain: float = Field(1.01, ge=0.0, le=10.0, description="scale of the specific-force "
+    gain: float = Field(1.0, ge=0.0, le=10.0, description="scale of the specific-force "
                         "deviation from rest, 1")
-    limit: float = Field(3.72, gt=0.0, description="smooth limit of the scaled specific-force "
+    limit: float = Field(2.0, gt=0.0, description="smooth limit of the scaled specific-force "
                          "deviation, m/s^2 (inf: none); bounds the sustained tilt and its rate")
     rate_gain: float = Field(1.0, ge=0.0, le=10.0, description="scale of the angular rate, 1")
     rate_limit: float = Field(0.2, gt=0.0, description="smooth limit of the scaled angular "
                               "rate, rad/s (inf: none)")
     w_f: float = _weight(1.0, "the perceived specific-force error", "(m/s^2)^-2")
-    w_w: float = _weight(52.3, "the perceived angular-rate error", "(rad/s)^-2")
+    w_w: float = _weight(10.0, "the perceived angular-rate error", "(rad/s)^-2")
     w_int: float = _weight(0.01, "the integral of displacement", "(m s)^-2")
-    w_x: float = _weight(0.267, "the displacement", "m^-2")
+    w_x: float = _weight(0.03, "the displacement", "m^-2")
     w_v: float = _weight(0.1, "the velocity", "(m/s)^-2")
     w_tilt: float = _weight(0.01, "the tilt angle", "rad^-2")
-    r_a: float = Field(0.637, gt=0.0, allow_inf_nan=False,
+    r_a: float = Field(0.1, gt=0.0, allow_inf_nan=False,
                        description=f"{_W}the platform acceleration, (m/s^2)^-2")
-    r_w: float = Field(1340.0, gt=0.0, allow_inf_nan=False,
+    r_w: float = Field(1000.0, gt=0.0, allow_inf_nan=False,
                        description=f"{_W}the tilt rate, (rad/s)^-2")
-    b_f: float = _bandwidth(0.00905, "the aircraft specific force")
+    b_f: float = _bandwidth(0.005, "the aircraft specific force")
     b_w: float = _bandwidth(1.0, "the aircraft angular rate")
 
 
@@ -84,17 +81,17 @@ class HeaveParams(BaseModel):
     """Heave channel: input conditioning, LQ weights, noise bandwidth."""
 
     model_config = _CFG
-    gain: float = Field(0.359, ge=0.0, le=10.0, description="scale of the specific-force "
+    gain: float = Field(1.0, ge=0.0, le=10.0, description="scale of the specific-force "
                         "deviation from rest, 1")
-    limit: float = Field(5.31, gt=0.0, description="smooth limit of the scaled deviation, "
+    limit: float = Field(2.0, gt=0.0, description="smooth limit of the scaled deviation, "
                          "m/s^2 (inf: none)")
     w_f: float = _weight(1.0, "the perceived specific-force error", "(m/s^2)^-2")
     w_int: float = _weight(0.01, "the integral of displacement", "(m s)^-2")
-    w_x: float = _weight(0.0109, "the displacement", "m^-2")
-    w_v: float = _weight(0.0091, "the velocity", "(m/s)^-2")
-    r_a: float = Field(0.0836, gt=0.0, allow_inf_nan=False,
+    w_x: float = _weight(0.1, "the displacement", "m^-2")
+    w_v: float = _weight(0.1, "the velocity", "(m/s)^-2")
+    r_a: float = Field(0.1, gt=0.0, allow_inf_nan=False,
                        description=f"{_W}the platform acceleration, (m/s^2)^-2")
-    b_f: float = _bandwidth(0.0225, "the aircraft specific force")
+    b_f: float = _bandwidth(0.2, "the aircraft specific force")
 
 
 class YawParams(BaseModel):
@@ -106,35 +103,21 @@ class YawParams(BaseModel):
                               "rad/s (inf: none)")
     w_w: float = _weight(1.0, "the perceived yaw-rate error", "(rad/s)^-2")
     w_int: float = _weight(0.01, "the integral of the yaw angle", "(rad s)^-2")
-    w_x: float = _weight(0.037, "the yaw angle", "rad^-2")
+    w_x: float = _weight(0.1, "the yaw angle", "rad^-2")
     w_v: float = _weight(1.0, "the yaw rate", "(rad/s)^-2")
-    r_a: float = Field(0.326, gt=0.0, allow_inf_nan=False,
+    r_a: float = Field(0.1, gt=0.0, allow_inf_nan=False,
                        description=f"{_W}the yaw acceleration, (rad/s^2)^-2")
     b_w: float = _bandwidth(1.0, "the aircraft yaw rate")
 
 
-#: The sway-roll channel's defaults where they differ from :class:`CoupledChannelParams`'
-#: (the surge-pitch channel's); both tuned for the Langley base by ``cueing tune
-#: configs/tune/optimal_langley.yaml`` (issue 21; ``docs/washout.md``).
-SWAY_ROLL_DEFAULTS = {"gain": 0.658, "limit": 3.16, "w_w": 14.5, "r_w": 103.0, "b_f": 0.0407,
-                      "w_x": 0.00106, "r_a": 0.1}
-
-
 class OptimalParams(BaseModel):
-    """All parameters of :class:`OptimalWashout` (defaults: tuned for the Langley base).
-
-    A ``sway_roll`` mapping that gives some keys takes the others from
-    :data:`SWAY_ROLL_DEFAULTS` over the :class:`CoupledChannelParams` defaults, as the
-    default channel does."""
+    """All parameters of :class:`OptimalWashout` (defaults: chosen for the Langley base)."""
 
     model_config = _CFG
     surge_pitch: CoupledChannelParams = Field(default_factory=CoupledChannelParams,
                                               description="surge-pitch channel")
-    sway_roll: CoupledChannelParams = Field(
-        default_factory=lambda: CoupledChannelParams(**SWAY_ROLL_DEFAULTS),
-        description="sway-roll channel (defaults: those of surge_pitch but "
-                    f"{', '.join(SWAY_ROLL_DEFAULTS) or 'none'})",
-        json_schema_extra={"default": CoupledChannelParams(**SWAY_ROLL_DEFAULTS).model_dump()})
+    sway_roll: CoupledChannelParams = Field(default_factory=CoupledChannelParams,
+                                            description="sway-roll channel")
     heave: HeaveParams = Field(default_factory=HeaveParams, description="heave channel")
     yaw: YawParams = Field(default_factory=YawParams, description="yaw channel")
     canal: Literal[tuple(CANAL_SETS)] = Field("chalmers", description="semicircular-canal "
@@ -143,14 +126,6 @@ class OptimalParams(BaseModel):
                                                   "set of cueing.perception")
     limiter_knee: float = Field(0.5, ge=0.0, lt=1.0, description="fraction of each limit "
                                 "below which the input limiter is exactly linear, 1")
-
-    @model_validator(mode="before")
-    @classmethod
-    def _sway_roll_defaults(cls, data):
-        """A partial ``sway_roll`` mapping over :data:`SWAY_ROLL_DEFAULTS`."""
-        if isinstance(data, dict) and isinstance(data.get("sway_roll"), dict):
-            data = {**data, "sway_roll": {**SWAY_ROLL_DEFAULTS, **data["sway_roll"]}}
-        return data
 
 
 def _soft(u: float, limit: float, knee: float) -> float:
