@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 import yaml
 
+from cueing.bench.washout_table import TUNED, WASHOUT_SETS, _params
 from cueing.constants import G
 from cueing.errors import ConfigError
 from cueing.perception import VestibularModel
@@ -114,3 +115,11 @@ def test_a_tune_of_lq_weights_changes_the_runs(tmp_path):
     by_value = {float(h["washout.params.surge_pitch.r_w"]): float(h["objective"])
                 for h in hist}
     assert len(by_value) == 2 and by_value[100.0] != by_value[10000.0]
+
+
+def test_the_tuned_lq_set_is_a_valid_washout_section_the_table_runs():
+    tuned = yaml.safe_load(TUNED["optimal"].read_text())
+    cfg = config_from_dict({"washout": tuned["washout"]})
+    assert cfg.washout.type == "optimal" and WASHOUT_SETS["optimal_tuned"] == ("optimal", "tuned")
+    assert _params("optimal", "tuned") == cfg.washout_params
+    assert cfg.washout_params != config_from_dict({"washout": {"type": "optimal"}}).washout_params

@@ -26,6 +26,7 @@ profiles:
   pitch_doublet: pitch_doublet
 params:
   washout.params.surge_pitch.gain: {uniform: [0.5, 1.5]}
+  washout.params.surge_pitch.limit: {uniform: [1.0, 6.0]}
   washout.params.surge_pitch.w_w: {log_uniform: [1.0, 100.0]}
   washout.params.surge_pitch.r_w: {log_uniform: [100.0, 10000.0]}
   washout.params.surge_pitch.b_f: {log_uniform: [0.001, 0.1]}
@@ -33,6 +34,7 @@ params:
   washout.params.surge_pitch.r_a: {log_uniform: [0.01, 10.0]}
   washout.params.sway_roll.gain: {uniform: [0.3, 1.5]}
   washout.params.sway_roll.w_w: {log_uniform: [1.0, 100.0]}
+  washout.params.sway_roll.r_w: {log_uniform: [100.0, 10000.0]}
   washout.params.sway_roll.b_f: {log_uniform: [0.0003, 0.1]}
   washout.params.sway_roll.w_x: {log_uniform: [0.001, 0.3]}
   washout.params.sway_roll.limit: {uniform: [1.0, 6.0]}
@@ -42,6 +44,8 @@ params:
   washout.params.heave.w_v: {log_uniform: [0.001, 1.0]}
   washout.params.heave.r_a: {log_uniform: [0.01, 10.0]}
   washout.params.heave.b_f: {log_uniform: [0.02, 2.0]}
+  washout.params.yaw.w_x: {log_uniform: [0.01, 1.0]}
+  washout.params.yaw.r_a: {log_uniform: [0.01, 1.0]}
 objective:
   score: threshold
   min_stroke_margin: 0.02       # m; and no limiter intervention (max_interventions: 0)
