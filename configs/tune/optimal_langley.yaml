@@ -1,10 +1,11 @@
 # The optimal (LQ) washout's weights tuned by the threshold score (issue 21, item 2): each
 # axis's RMS cue error in multiples of its perception threshold, combined as the RMS over the
-# six axes (dimensionless), averaged over the profiles; no limiter intervention and a stroke
-# margin of at least 0.02 m on every profile.  Modelled on classical_langley_threshold.yaml.
+# six axes (dimensionless), averaged over the profiles; no limiter intervention, a stroke
+# margin of at least 0.02 m and no false rotational cue on every profile.  Modelled on
+# classical_langley_threshold.yaml.
 #   cueing tune configs/tune/optimal_langley.yaml --workers 2   (needs the tune extra)
-# docs/washout.md ("Weights and bandwidths") shows the result; the best set is
-# optimal_langley_best.yaml.
+# 1057 s on the 2-core machine; its best is optimal_langley_best.yaml (trial 424), shipped as
+# a set, not as the defaults: docs/washout.md ("Tuned by the threshold score") says why.
 name: optimal_langley
 base:
   name: optimal_langley
