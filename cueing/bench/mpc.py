@@ -15,9 +15,13 @@ takeoff):
    ipopt, exact lengths and cues, warm-started) open loop, and of the real-time iteration
    on the same frames (``solve_ms_median_baseline_frames``, ``speedup_same_frames``).
 
-``rmse_ratio_vs_classical`` is the MPC's RMS error summed over the six perceived axes
-(fx, fy, fz in m/s^2, p, q, r in rad/s, as the metrics report them) and the profiles,
-over the classical washout's.  See ``docs/mpc.md``.
+``score_ratio_vs_classical`` is the MPC's perception-threshold score over the classical
+washout's: per profile the combined score (the RMS over the six axes of each axis's RMS cue
+error in multiples of its perception threshold, dimensionless; the run's
+``metrics.perceptual.combined``, :mod:`cueing.perception.thresholds`), and over all profiles
+the sum of those dimensionless scores.  The per-axis perceived RMS errors (``rms_mpc``,
+``rms_classical``; m/s^2 and rad/s) are reported per axis and never summed.  See
+``docs/mpc.md``.
 """
 
 from __future__ import annotations
@@ -43,7 +47,7 @@ PROFILES = ("takeoff", "landing", "turn", "pitch_doublet", "engine_failure", "tu
 
 #: Targets of the MPC issue (2-core machine, dt = 0.01 s, horizon >= 2 s).
 TARGETS = {"solve_ms_median": ("<=", 5.0), "solve_ms_p99": ("<=", 10.0),
-           "rmse_ratio_vs_classical": ("<", 0.8), "limit_violations": ("==", 0),
+           "score_ratio_vs_classical": ("<", 0.8), "limit_violations": ("==", 0),
            "limiter_interventions": ("==", 0)}
 
 
@@ -140,7 +144,10 @@ def _profile_row(platform, mpc, name, dt, paced):
     viol = summ["limit_violations"]["predicted"] + summ["limit_violations"]["executed"] + outside
     return {"profile": name, "frames": int(cues[0].size),
             "rms_mpc": rm.tolist(), "rms_classical": rc.tolist(),
-            "rmse_ratio": float(rm.sum() / rc.sum()),
+            "score_mpc": float(res_m.metrics.perceptual.combined),
+            "score_classical": float(res_c.metrics.perceptual.combined),
+            "score_ratio": float(res_m.metrics.perceptual.combined
+                                 / res_c.metrics.perceptual.combined),
             "correlation_mpc": _nan_none(res_m.metrics.correlation),
             "correlation_classical": _nan_none(res_c.metrics.correlation),
             "delay_mpc": _nan_none(res_m.metrics.delay),
@@ -182,7 +189,7 @@ def bench_mpc(dt: float = 0.01, params=None, profiles=PROFILES, baseline_frames:
     for r in rows:
         for k, c in r["fallback_causes"].items():
             causes[k] = causes.get(k, 0) + c
-    total = {k: sum(sum(r[f"rms_{k}"]) for r in rows) for k in ("mpc", "classical")}
+    total = {k: sum(r[f"score_{k}"] for r in rows) for k in ("mpc", "classical")}
     return {"dt": dt, "horizon_s": round(float(mpc.grid.tau[-1]), 9), "knots": mpc.grid.n,
             "solver": params["solver"], "preview": params["preview"], "paced": paced,
             "frames": int(ms.size), "solve_ms_median": med,
@@ -194,7 +201,7 @@ def bench_mpc(dt: float = 0.01, params=None, profiles=PROFILES, baseline_frames:
             "baseline_profile": profiles[0], "baseline_start_frame": baseline_start,
             "solve_ms_median_baseline_frames": same_ms,
             "speedup_vs_baseline": base_ms / med, "speedup_same_frames": base_ms / same_ms,
-            "rmse_ratio_vs_classical": total["mpc"] / total["classical"],
+            "score_ratio_vs_classical": total["mpc"] / total["classical"],
             "profiles": rows, "targets": {k: list(v) for k, v in TARGETS.items()}}
 
 
@@ -208,7 +215,7 @@ def format_bench_mpc(result) -> str:
             f"{'max ms':>7s} {'fallb':>5s} {'viol':>4s} {'lim':>4s}")
     lines = [head, cols]
     for r in result["profiles"]:
-        lines.append(f"{r['profile']:22s} {r['frames']:6d} {r['rmse_ratio']:6.3f} "
+        lines.append(f"{r['profile']:22s} {r['frames']:6d} {r['score_ratio']:6.3f} "
                      f"{r['solve_ms_median']:7.2f} {r['solve_ms_p99']:7.2f} "
                      f"{r['solve_ms_max']:7.2f} {r['fallbacks']:5d} {r['limit_violations']:4d} "
                      f"{r['limiter_interventions_mpc']:4d}")
@@ -216,7 +223,7 @@ def format_bench_mpc(result) -> str:
                  f"{result['solve_ms_p99']:.2f} ms, max {result['solve_ms_max']:.2f} ms; "
                  f"baseline (Opti + ipopt) {result['baseline_solve_ms_median']:.1f} ms, "
                  f"speedup {result['speedup_vs_baseline']:.1f}x; "
-                 f"RMSE ratio vs classical {result['rmse_ratio_vs_classical']:.3f}; "
+                 f"score ratio vs classical {result['score_ratio_vs_classical']:.3f}; "
                  f"fallbacks {result['fallbacks']}, violations {result['limit_violations']}")
     return "\n".join(lines)
 
