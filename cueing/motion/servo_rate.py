@@ -155,20 +155,21 @@ class ServoRate:
         self.rate = np.zeros(6)
         self.interventions: list[RateIntervention] = []
         self.limited = False
+        self._caught_up = True                          # the last command is the request
         return self
 
     def step(self, pose, t=0.0) -> np.ndarray:
         """The requested pose (6,), absolute -> the command (6,) (module docstring)."""
         x, v, g, dt = self.pose, self.rate, self.g, self.dt
-        lag = self.request - x
-        self.request = pose
+        lag, self.request = self.request - x, pose
         w = (pose - x) / dt
-        if not lag.any() and not ((w < (g * v - self.bound) / (1.0 + g))
-                                  | (w > (g * v + self.bound) / (1.0 + g))).any():
+        # caught up and w inside (1): |(1 + g) w - g v| <= V, the same test as (1) times 1 + g
+        if self._caught_up and not (np.abs((1.0 + g) * w - g * v) > self.bound).any():
             self.pose, self.rate, self.limited = pose, w, False    # the request itself
             return pose
         out, over = _rate_step(pose, x, v, lag, self.bound, g, self.keep, dt)
         self.limited = bool(over.any())
+        self._caught_up = bool((out == pose).all())
         if self.limited:
             t = round(float(t), 9)
             for i in np.flatnonzero(over).tolist():

@@ -83,7 +83,7 @@ class MPCParams(BaseModel):
         "gain from an onset (the terminal rest fixes the mean acceleration), docs/mpc.md"))
     preview: bool = Field(False, description=(
         "use the oracle preview of set_preview over the horizon (offline profiles); "
-        "False holds the current cue constant over the horizon"))
+        "False holds the current cue over the horizon; both faded by reference_decay"))
     feedback_gain: float = Field(0.0, ge=0.0, le=1.0, description=(
         "weight of the measured pose in the initial state: x0 = predicted + gain * "
         "(measured - predicted); 1 starts every plan at the measured pose, dimensionless"))
