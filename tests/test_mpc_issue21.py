@@ -65,12 +65,17 @@ def _surge_step(n=500):
 def test_tilt_rate_stays_below_its_limit_and_the_limit_binds(langley):
     t, f, w = _surge_step()
     limited = MPCWashout(DT, platform=langley).run(t, f, w)
-    free = MPCWashout(DT, {"tilt_rate_limit": 1.0}, platform=langley).run(t, f, w)
+    unlimited = MPCWashout(DT, {"tilt_rate_limit": 1.0}, platform=langley).run(t, f, w)
+    free = MPCWashout(DT, {"tilt_rate_limit": 1.0, "false_rotation_fraction": 10.0},
+                      platform=langley).run(t, f, w)
     lim = MPCWashout(DT).params.tilt_rate_limit
     theta_dot = np.abs(limited.velocity[:, 4])
     assert theta_dot.max() <= lim * (1 + 1e-6)           # the commanded pitch rate
     assert np.abs(limited.signals["tilt_rate"]).max() <= lim * (1 + 1e-6)
-    assert np.abs(free.velocity[:, 4]).max() > 2 * lim    # without it the MPC tilts faster
+    # without it the MPC tilts faster: up to where its perceived pitch rate is a false
+    # cue (the perceived-rotation rows), and without those faster still
+    assert np.abs(unlimited.velocity[:, 4]).max() > 1.5 * lim
+    assert np.abs(free.velocity[:, 4]).max() > 2 * lim
     np.testing.assert_allclose(limited.signals["tilt_rate"][:, 1], limited.velocity[:, 4],
                                atol=1e-12)               # no aircraft rotation: all added
 

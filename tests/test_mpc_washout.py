@@ -211,7 +211,7 @@ def test_warm_start_equals_cold_start(langley, frames):
     wash = MPCWashout(DT, platform=_tight_platform(langley))
     t, f, w = _aggressive_takeoff(frames)
     wash.run(t, f, w)
-    args = (wash._p, wash._v, wash._u, wash._shifted_plan(), wash._xs - wash._xa,
+    args = (wash._p, wash._v, wash._u, wash._shifted_plan(), (wash._xs, wash._xa),
             wash._reference(wash._ac_cue(f[-1], w[-1])))
     warm = wash.problem.solve(*args, warm=True)
     cold = wash.problem.solve(*args, warm=False)

@@ -84,13 +84,14 @@ CONTEXT = {
     ("mpc", ("stroke_margin_far",)): {"profile": "stroke", "washout": {}},
     # the servo overshoots the limiter's stop (10 mm at full speed) past a 5 mm margin: the
     # cues held over the horizon and no unfiltered heave weight (the MPC before issue 21's
-    # reference fade) drive the legs hardest, and the servo-rate stage is off
+    # reference fade and its perceived-rotation rows) drive the legs hardest, and the
+    # servo-rate stage is off
     # (limiter.servo_spec_fraction 0): at its default it keeps these commands slow enough
     # that the servo stops short of the end without the cushion
     ("run", ("servo", "cushion")): {"profile": "stroke", "type": "mpc", "washout": {
         **_NO_STROKE_MARGIN, "weight_pose": [0.0] * 6, "weight_velocity": [0.0] * 6,
         "weight_cue_w": [1e5] * 3, "weight_w": [1e5] * 3, "reference_decay": [0.0] * 6,
-        "weight_cue_f": [252.0, 308.0, 0.0]},
+        "weight_cue_f": [252.0, 308.0, 0.0], "false_rotation_fraction": 10.0},
         "run": {"limiter": {"margin": 0.005, "servo_spec_fraction": 0.0}}}}
 
 #: Keys that are labels, not parameters: recorded in the run's config.yaml, no effect.

@@ -250,7 +250,7 @@ class MPCWashout:
         self._iters = 0
         for it in range(self.params.max_iterations):
             try:
-                sol = self.problem.solve(p0, v0, self._u, lin, self._xs - self._xa, ref)
+                sol = self.problem.solve(p0, v0, self._u, lin, (self._xs, self._xa), ref)
             except Exception as exc:  # noqa: BLE001 -- a solver must never stop the loop
                 return None, f"solver: {type(exc).__name__}"
             if not sol.success:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .mpc_model import casadi_leg_lengths
-from .mpc_solver import N_SLACK, PENALTY, QPSolution, RTIProblem
+from .mpc_solver import N_SLACK, PENALTY, QPSolution, RTIProblem, perceived_rotation_bounds
 
 __all__ = ["NLPProblem", "IPOPT_OPTIONS"]
 
@@ -32,7 +32,8 @@ class NLPProblem(RTIProblem):
         opti = ca.Opti()
         U, S = opti.variable(6 * n), opti.variable(N_SLACK)   # S: PENALTY x the slacks
         p0, v0, u_prev = opti.parameter(6), opti.parameter(6), opti.parameter(6)
-        dx, c_ac = opti.parameter(self.perc.nx), opti.parameter(6 * n)
+        xs, xa = opti.parameter(self.perc.nx), opti.parameter(self.perc.nx)
+        c_ac, rot_lo, rot_hi = opti.parameter(6 * n), opti.parameter(3 * n), opti.parameter(3 * n)
         g = self.grid
         tau, tau_m = (ca.DM(np.kron(x, np.ones(6))) for x in (g.tau, g.tau_mid))
         rep = lambda x: ca.repmat(x, n, 1)
@@ -43,7 +44,8 @@ class NLPProblem(RTIProblem):
         as6 = lambda x: ca.reshape(x, 6, n)
         c = ca.reshape(self.kin.cues_sym.map(n)(as6(U), as6(Pm), as6(Vm)), 6 * n, 1)
         c = c - rep(ca.DM(np.concatenate([self.f_ref, np.zeros(3)])))
-        e = ca.DM(self.perc.Ox) @ dx + ca.DM(self.perc.Oc) @ (c - c_ac)
+        y_sim = ca.DM(self.perc.Ox) @ xs + ca.DM(self.perc.Oc) @ c
+        e = y_sim - ca.DM(self.perc.Ox) @ xa - ca.DM(self.perc.Oc) @ c_ac
         jerk = ca.DM(self.DF) @ U - ca.vertcat(u_prev, ca.DM.zeros(6 * n - 6))
         wa = np.diag(self.H_const - (self.SpF.T * self.wp) @ self.SpF
                      - (self.SvF.T * self.wv) @ self.SvF - (self.DF.T * self.wj) @ self.DF)
@@ -53,6 +55,10 @@ class NLPProblem(RTIProblem):
                       + ca.dot(ca.DM(self.wj), jerk * jerk)
                       + ca.sum1(S) + ca.sumsqr(S / PENALTY))
         self._soft(opti, U, S, (V, rep), (v0, u_prev, c_ac))
+        y_rot = ca.DM(np.eye(6 * n)[self._rot]) @ y_sim      # perceived p, q, r
+        Sp = ca.repmat(S[6:] / PENALTY, n, 1)
+        opti.subject_to(y_rot - Sp <= rot_hi)
+        opti.subject_to(y_rot + Sp >= rot_lo)
         q, r = ca.MX.sym("q", 6), ca.MX.sym("r", 6)
         L = casadi_leg_lengths(self.kin_upper, self.kin_lower, q + ca.DM(self.neutral))
         legs = ca.Function("legs", [q, r], [L, ca.jacobian(L, q) @ r]).map(n)
@@ -67,7 +73,7 @@ class NLPProblem(RTIProblem):
         opti.subject_to(opti.bounded(self.lbx, U, self.ubx))
         opti.solver("ipopt", IPOPT_OPTIONS)
         self.opti, self._U, self._S = opti, U, S
-        self._par = (p0, v0, u_prev, dx, c_ac)
+        self._par = (p0, v0, u_prev, xs, xa, c_ac, rot_lo, rot_hi)
         self._lam = None
 
     def _soft(self, opti, U, S, traj, par):
@@ -92,7 +98,7 @@ class NLPProblem(RTIProblem):
         sr = self.servo_rows
         m = sr.c1 * rep(v0)[:6 * sr.n] - ca.vertcat(sr.jerk0 * u_prev,
                                                      ca.DM.zeros(6 * sr.n - 6))
-        E, Ss = ca.DM(sr.M) @ U + m, ca.repmat(S / PENALTY, sr.n, 1)
+        E, Ss = ca.DM(sr.M) @ U + m, ca.repmat(S[:6] / PENALTY, sr.n, 1)
         opti.subject_to(E - Ss <= sr.bound)
         opti.subject_to(E + Ss >= -sr.bound)
         opti.subject_to(S >= 0)
@@ -103,10 +109,17 @@ class NLPProblem(RTIProblem):
         if hasattr(self, "opti"):
             self._build_solver()
 
-    def solve(self, p0, v0, u_prev, U_bar, dx_vest, c_ac, warm: bool = True) -> QPSolution:
-        """Solve the nonlinear program from (p0, v0), warm-started at ``U_bar``."""
+    def solve(self, p0, v0, u_prev, U_bar, vest, c_ac, warm: bool = True) -> QPSolution:
+        """Solve the nonlinear program from (p0, v0), warm-started at ``U_bar``; ``vest``
+        the simulator's and the aircraft's vestibular states."""
         opti = self.opti
-        for par, val in zip(self._par, (p0, v0, u_prev, dx_vest, np.ravel(c_ac))):
+        y_ac = self.perc.Ox @ vest[1] + self.perc.Oc @ np.ravel(c_ac)
+        lo, hi = perceived_rotation_bounds(y_ac[self._rot].reshape(self.n, 3),
+                                           self.params.false_rotation_fraction)
+        big = 1e3                                         # rad/s: no bound (ipopt: finite)
+        values = (p0, v0, u_prev, vest[0], vest[1], np.ravel(c_ac),
+                  np.clip(lo.ravel(), -big, big), np.clip(hi.ravel(), -big, big))
+        for par, val in zip(self._par, values):
             opti.set_value(par, val)
         opti.set_initial(self._U, U_bar.ravel() if warm else np.zeros(6 * self.n))
         if warm and self._lam is not None:

@@ -105,6 +105,12 @@ class MPCParams(BaseModel):
         "pitch perception thresholds; 0.0524 is the classical 3 deg/s): the attitude rates "
         "stay below it or, the aircraft's way, no faster than the aircraft (a bound at every "
         "block end, docs/mpc.md)"))
+    false_rotation_fraction: float = Field(0.95, gt=0.0, le=10.0, description=(
+        "bound on the platform's perceived rotation (the canal model's p, q, r at every "
+        "block end) as a fraction of the perception threshold (2.04, 2.07, 1.5 deg/s), "
+        "wherever the aircraft's perceived rotation is below the threshold or beyond it "
+        "the other way: no false rotational cue; an exact-penalty soft constraint, "
+        "dimensionless (values above 1 allow false cues up to that multiple)"))
     servo_spec_fraction: float = Field(0.9, gt=0.0, le=10.0, description=(
         "bound on the servo's predicted tracking error at every block end, as a fraction "
         "of the paper's position specification (3.074 mm, 0.8726 mrad; the servo model of "

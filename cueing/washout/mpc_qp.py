@@ -218,7 +218,7 @@ class LDPQP:
         """The left-out rows hold at ``x`` (to :data:`ROW_TOL`)."""
         opt, nc = self.optional, self.nc
         k = int(np.searchsorted(opt, nc))
-        r = np.concatenate([A[opt[:k]] @ x, x[opt[k:] - nc]])
+        r = np.concatenate([(A @ x)[opt[:k]], x[opt[k:] - nc]])   # no copy of A's rows
         return bool(np.all(r >= bounds[0][opt] - ROW_TOL) and np.all(r <= bounds[1][opt] + ROW_TOL))
 
     def keep_duals(self):

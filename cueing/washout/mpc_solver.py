@@ -26,7 +26,7 @@ and its change between blocks (effort rate).  Constraints on every block end ``i
 - ``V_N = 0``: the plan ends at rest inside the stroke, so the platform can always stop
   (the strictest form of the stoppability constraint ``v^2 + 2 (q_max - q) a_min <= 0``).
 
-Two constraints of issue 21:
+Three constraints of issue 21:
 
 - the *added rotation* (tilt rate): the attitude rates at every block end
   (``phi', theta', psi'``, against the aircraft's ``p, q, r`` of that block) lie in
@@ -44,7 +44,11 @@ Two constraints of issue 21:
   ``servo_spec_fraction`` x the paper's position specification at the first
   :data:`SERVO_BLOCKS` block ends, an exact-penalty soft constraint: one slack ``s >= 0``
   per pose axis, priced ``PENALTY s + s^2`` (zero whenever the rows are feasible).  Further
-  ahead the Table I rate alone keeps ``|c1 V|`` inside the bound and the blocks are long.
+  ahead the Table I rate alone keeps ``|c1 V|`` inside the bound and the blocks are long;
+- no false rotational cue: the platform's perceived ``p, q, r`` at every block end (the
+  canal rows of ``Ox x_sim + Oc c(U)``, the map of the cost) inside the interval of
+  :func:`perceived_rotation_bounds` of the aircraft's perceived rotation
+  (``false_rotation_fraction``), an exact-penalty soft constraint with one slack per axis.
 
 The QP has a fixed dense structure and is built once as a CasADi ``conic``; each frame only
 its numbers change and the previous primal and dual solutions warm-start it.  With daqp it
@@ -56,19 +60,20 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..perception.thresholds import PERCEPTION_THRESHOLDS
 from .mpc_model import GridMaps, KinematicFunctions, PerceptionMaps, prediction_grid
 from ..platform.actuators import ServoParams
 from .mpc_qp import DirectQP, LDPQP, small_matmul
 from .mpc_servo import ServoRows
 
-__all__ = ["RTIProblem", "QPSolution", "solver_options", "PENALTY", "N_SLACK",
-           "SERVO_BLOCKS"]
+__all__ = ["RTIProblem", "QPSolution", "solver_options", "perceived_rotation_bounds",
+           "PENALTY", "N_SLACK", "SERVO_BLOCKS"]
 
 PENALTY = 1e6
 """Linear price of the servo-error slacks, per m (translations) or rad (rotations)."""
 
-N_SLACK = 6
-"""Slacks: the servo error of the six pose axes."""
+N_SLACK = 9
+"""Slacks: the servo error of the six pose axes, then the perceived rotation (p, q, r)."""
 
 SERVO_BLOCKS = 6
 """Block ends with servo-error rows (0.2 s of horizon at the defaults)."""
@@ -96,6 +101,27 @@ class QPSolution:
     def __init__(self, U, success, status, slack=None):
         self.U, self.success, self.status = U, success, status
         self.slack = np.zeros(N_SLACK) if slack is None else slack
+
+
+def perceived_rotation_bounds(y_ac, fraction: float):
+    """Bounds (lo, hi) on the platform's perceived rotation where it is no false cue.
+
+    ``y_ac`` (..., 3): the aircraft's perceived p, q, r (rad/s, the canal model).  The
+    platform's perceived rate is a false rotational cue
+    (:func:`cueing.perception.metrics.false_cues`) above the perception threshold ``th``
+    (:data:`PERCEPTION_THRESHOLDS`) where the aircraft's is below it, or beyond ``-th``
+    against the aircraft's sign; the rest is the interval ``lo <= y <= hi`` with
+    ``lo = -fraction th`` (``-inf`` where ``y_ac <= -th_free``) and ``hi = fraction th``
+    (``inf`` where ``y_ac >= th_free``).  ``th_free = th / min(fraction, 1)``: the
+    aircraft's rotation frees the platform's only clearly above the threshold, a margin
+    for the frame or two by which the prediction may miss the aircraft's crossing.
+    """
+    th = np.asarray(PERCEPTION_THRESHOLDS[3:])
+    free = th / min(fraction, 1.0)
+    y_ac = np.asarray(y_ac, float)
+    lo = np.where(y_ac <= -free, -np.inf, -fraction * th)
+    hi = np.where(y_ac >= free, np.inf, fraction * th)
+    return lo, hi
 
 
 def _kron6(S):
@@ -137,13 +163,17 @@ class RTIProblem:
         ``ServoParams()``, 8 Hz, 0.7, 5 ms, feed-forward)."""
         sr = ServoRows(self.grid, ServoParams() if servo is None else servo,
                        self.params.servo_spec_fraction, SERVO_BLOCKS)
-        Ss = np.tile(np.eye(6), (sr.n, 1))
+        Ss = np.tile(np.eye(6, N_SLACK), (sr.n, 1))
         self.servo_rows, self._A_soft = sr, np.block([[sr.M, -Ss], [sr.M, Ss]])
 
     def _build_solver(self):
         nu, nc = 6 * self.n, self._n_rows()
         nv = nu + N_SLACK
         self._A_all = np.zeros((nc, nv))
+        n3, top = 3 * self.n, nc - 6 * self.n                # the perceived-rotation rows
+        Sp = np.tile(np.eye(3), (self.n, 1))
+        self._A_all[top:top + n3, nu + 6:] = -Sp
+        self._A_all[top + n3:, nu + 6:] = Sp
         opts = solver_options(self.params.solver)
         if self.params.solver == "daqp":
             self.qp = LDPQP(nu, N_SLACK, nc, self.optional_rows(), opts)
@@ -153,7 +183,8 @@ class RTIProblem:
     def optional_rows(self):
         """Rows the daqp QP leaves out until they bind (:class:`~cueing.washout.mpc_qp.LDPQP`),
         of ``A``'s rows followed by the input box: the actuator rates and accelerations
-        ``|J V|``, ``|J u|``, the servo rows and the box ``|u| <=`` Table I.  Measured on the
+        ``|J V|``, ``|J u|``, the servo and perceived-rotation rows and the box
+        ``|u| <=`` Table I.  Measured on the
         takeoff and landing (9,302 QPs): the leg rows never bind, the servo rows on 73 QPs
         in four runs of consecutive frames, the box on 25; the length and pose-rate rows
         (with the tilt bounds and the terminal rest) bind on most frames and are always posed."""
@@ -183,9 +214,10 @@ class RTIProblem:
         self._v_hi = np.tile(self.v_tab, n)
         self._att = (np.arange(n)[:, None] * 6 + np.array([5, 4, 3])).ravel()  # phi', theta', psi'
         self._reach = np.repeat(g.tau, 3) * 0.9 * np.tile(self.a_tab[[5, 4, 3]], n)
+        self._rot = (np.arange(n)[:, None] * 6 + np.array([3, 4, 5])).ravel()  # p, q, r
 
     def _n_rows(self):
-        return 24 * self.n + 12 * min(SERVO_BLOCKS, self.n)
+        return 30 * self.n + 12 * min(SERVO_BLOCKS, self.n)
 
     def _weights(self, p):
         g, n = self.grid, self.n
@@ -264,10 +296,20 @@ class RTIProblem:
         hi[-6:] = lo[-6:] = 0.0                           # terminal rest
         return lo, hi
 
-    def assemble(self, p0, v0, u_prev, U_bar, dx_vest, c_ac):
+    def perceived_rows(self, OcGc, y_sim, y_ac):
+        """The perceived-rotation rows: ``Mp`` (3N, 6N) and bounds (lo, hi) (3N,) on
+        ``Mp U`` at the block ends, from the perception map of the input ``OcGc``
+        (6N, 6N) and the perceived cues with zero input ``y_sim`` and of the aircraft
+        ``y_ac`` (6N,) (:func:`perceived_rotation_bounds`)."""
+        rot = self._rot
+        lo, hi = perceived_rotation_bounds(y_ac[rot].reshape(self.n, 3),
+                                           self.params.false_rotation_fraction)
+        return OcGc[rot], lo.ravel() - y_sim[rot], hi.ravel() - y_sim[rot]
+
+    def assemble(self, p0, v0, u_prev, U_bar, vest, c_ac):
         """QP data (H, g, A, lba, uba) for the state, the plan and the reference.
 
-        ``dx_vest`` is the simulator's minus the aircraft's vestibular state (nx,),
+        ``vest`` is the simulator's and the aircraft's vestibular states (nx,) each,
         ``c_ac`` the aircraft cues over the horizon (N, 6), ``f`` relative to ``(0, 0, -g)``.
         """
         g, n = self.grid, self.n
@@ -281,9 +323,12 @@ class RTIProblem:
         c = c - self._c_ref                              # f relative to (0, 0, -g)
         c = c - np.einsum("iab,ib->ia", Ja, u_l) + np.einsum("iab,ib->ia", Jq, Pm_free - p_l) \
             + np.einsum("iab,ib->ia", Jv, v0 - v_l)      # c(U) = c + Gc U, exactly affine
-        Mt = self.w_track[:, None] * small_matmul(self.perc.Oc, Gc)
-        mt = self.w_track * (self.perc.Ox @ dx_vest
-                             + self.perc.Oc @ (c.ravel() - c_ac.ravel()))
+        perc = self.perc
+        OcGc = small_matmul(perc.Oc, Gc)
+        y_sim = perc.Ox @ vest[0] + perc.Oc @ c.ravel()  # perceived, zero input
+        y_ac = perc.Ox @ vest[1] + perc.Oc @ c_ac.ravel()
+        Mt = self.w_track[:, None] * OcGc
+        mt = self.w_track * (y_sim - y_ac)
         nu = 6 * n
         H = np.eye(nu + N_SLACK)                          # s^2 on the slacks
         Mc = self.w_cue[:, None] * Gc                     # the cues themselves, unfiltered
@@ -301,17 +346,22 @@ class RTIProblem:
         A = self._A_all                                   # the soft rows never change
         A[:6 * n, :nu], A[6 * n:12 * n, :nu], A[12 * n:18 * n, :nu] = A_len, A_lv, A_la
         A[18 * n:24 * n, :nu] = self.SvF
-        A[24 * n:] = A_soft
+        top = 24 * n + A_soft.shape[0]
+        A[24 * n:top] = A_soft
+        Mp, lo_p, hi_p = self.perceived_rows(OcGc, y_sim, y_ac)
+        A[top:top + 3 * n, :nu] = A[top + 3 * n:, :nu] = Mp
+        inf = np.full(3 * n, np.inf)
         lba = np.concatenate([self.L_lo + off, -self.v_leg - Jv0,
-                              np.full(6 * n, -self.a_leg), vtab_lo, lb_soft])
+                              np.full(6 * n, -self.a_leg), vtab_lo, lb_soft, -inf, lo_p])
         uba = np.concatenate([self.L_hi + off, self.v_leg - Jv0,
-                              np.full(6 * n, self.a_leg), vtab, ub_soft])
+                              np.full(6 * n, self.a_leg), vtab, ub_soft, hi_p, inf])
         return H, grad, A, lba, uba
 
-    def solve(self, p0, v0, u_prev, U_bar, dx_vest, c_ac, warm: bool = True) -> QPSolution:
+    def solve(self, p0, v0, u_prev, U_bar, vest, c_ac, warm: bool = True) -> QPSolution:
         """One real-time iteration: assemble and solve the QP, warm-started from ``U_bar``
-        and the last solve's multipliers (:mod:`cueing.washout.mpc_qp`)."""
-        H, grad, A, lba, uba = self.assemble(p0, v0, u_prev, U_bar, dx_vest, c_ac)
+        and the last solve's multipliers (:mod:`cueing.washout.mpc_qp`).  ``vest``: the
+        simulator's and the aircraft's vestibular states."""
+        H, grad, A, lba, uba = self.assemble(p0, v0, u_prev, U_bar, vest, c_ac)
         x0 = np.concatenate([U_bar.ravel(), np.zeros(N_SLACK)]) if warm else None
         x, ok, status = self.qp.solve(H, grad, A, lba, uba, self.lbx_all, self.ubx_all, x0)
         U = x[:-N_SLACK].reshape(self.n, 6)
