@@ -51,6 +51,12 @@ def _reference(problem, qp):
     return x
 
 
+def _violation(qp, x):
+    """The largest violation of a row of ``A`` by ``x``."""
+    r = qp[2] @ x
+    return float(max(0.0, np.max(qp[3] - r), np.max(r - qp[4])))
+
+
 def _objective(qp, x):
     H, g = qp[0], qp[1]
     return 0.5 * x @ H @ x + g @ x
@@ -76,7 +82,10 @@ def test_recorded_frames_have_active_limits(recorded):
 
 def test_least_distance_form_gives_the_whole_qps_answer(recorded):
     """Frame by frame, warm-started as in the run, against the whole QP cold-started: the
-    same objective to 1e-9 (relative), the same plan in the Hessian's norm
+    same objective to 1e-9 (relative) plus what the rows' multipliers make of the two
+    answers' row violations (each feasible to ~1e-10 only: a point that violates rows by
+    ``v`` can lie below the optimum by ``sum |lambda| v``; the perceived-rotation rows
+    carry multipliers up to ~1e3), the same plan in the Hessian's norm
     (``dx^T H dx <= 1e-9 |f|``: a strictly convex QP's optimum is unique in that norm), and
     the same plan to 1e-9 on nearly every frame.  (On a few frames the Hessian is nearly flat
     along some direction, condition ~2.5e6, and the plan is determined only to ~1e-5 by any
@@ -95,7 +104,11 @@ def test_least_distance_form_gives_the_whole_qps_answer(recorded):
         ref = _reference(pb, qp)
         fa, fb = _objective(qp, x), _objective(qp, ref)
         scale = max(1.0, abs(fb))
-        assert abs(fa - fb) <= 1e-9 * scale
+        conic, rows = ldp._last
+        lam = np.zeros(qp[2].shape[0] + 6 * pb.n)
+        lam[rows] = conic.out["lam_a"]
+        viol = max(_violation(qp, x), _violation(qp, ref))
+        assert abs(fa - fb) <= 1e-9 * scale + np.abs(lam).sum() * viol
         d = x - ref
         assert d @ qp[0] @ d <= 1e-9 * scale
         dx.append(np.abs(d).max() / max(1.0, np.abs(ref).max()))

@@ -43,7 +43,7 @@ class MPCParams(BaseModel):
         "value in [0, 1e6]"))
     weight_w: Vec3 = Field((1000.0, 1000.0, 1000.0), description=(
         "weight on the perceived angular-velocity error (p, q, r), 1/((rad/s)^2 s)"))
-    weight_cue_f: Vec3 = Field((252.0, 308.0, 20.0), description=(
+    weight_cue_f: Vec3 = Field((252.0, 308.0, 42.0), description=(
         "weight on the specific-force error itself (simulator minus aircraft, unfiltered, "
         "at the block midpoints), 1/((m/s^2)^2 s)"))
     weight_cue_w: Vec3 = Field((789.0, 767.0, 1457.0), description=(
@@ -100,12 +100,12 @@ class MPCParams(BaseModel):
         "SQP iterations per frame: the first is always done; another (relinearised about "
         "the new plan) only while the plan's true predicted lengths leave the stroke (and, "
         "in real time, 30 % of the deadline is left); dimensionless"))
-    tilt_rate_limit: float = Field(0.0349, gt=0.0, le=1.0, description=(
-        "tilt-rate threshold, rad/s (default 2 deg/s, below the 2.04-2.07 deg/s roll and "
-        "pitch perception thresholds; 0.0524 is the classical 3 deg/s): the attitude rates "
-        "stay below it or, the aircraft's way, no faster than the aircraft (a bound at every "
-        "block end, docs/mpc.md)"))
-    false_rotation_fraction: float = Field(0.95, gt=0.0, le=10.0, description=(
+    tilt_rate_limit: float = Field(0.0524, gt=0.0, le=1.0, description=(
+        "tilt-rate threshold, rad/s (default the classical 3 deg/s; what the pilot feels "
+        "of the tilt is bounded by false_rotation_fraction): the attitude rates stay below "
+        "it or, the aircraft's way, no faster than the aircraft (a bound at every block "
+        "end, docs/mpc.md)"))
+    false_rotation_fraction: float = Field(0.9, gt=0.0, le=10.0, description=(
         "bound on the platform's perceived rotation (the canal model's p, q, r at every "
         "block end) as a fraction of the perception threshold (2.04, 2.07, 1.5 deg/s), "
         "wherever the aircraft's perceived rotation is below the threshold or beyond it "
