@@ -30,6 +30,7 @@ import numpy as np
 from ..constants import G
 from ..perception.thresholds import PERCEPTION_THRESHOLDS
 from ..platform import Platform
+from .mpc import PROFILES, profile_cues
 
 __all__ = ["WINDOWS", "heave_score_floor", "main"]
 
@@ -63,8 +64,6 @@ def heave_score_floor(fz, dt: float, v_max: float, windows=WINDOWS) -> tuple[flo
 
 
 def main(argv=None):
-    from .mpc import PROFILES, profile_cues
-
     ap = argparse.ArgumentParser(prog="python -m cueing.bench.score_floor")
     ap.add_argument("--profiles", default=",".join(PROFILES))
     a = ap.parse_args(argv)

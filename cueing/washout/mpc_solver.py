@@ -70,7 +70,8 @@ __all__ = ["RTIProblem", "QPSolution", "solver_options", "perceived_rotation_bou
            "PENALTY", "N_SLACK", "SERVO_BLOCKS"]
 
 PENALTY = 1e6
-"""Linear price of the servo-error slacks, per m (translations) or rad (rotations)."""
+"""Linear price of the soft rows' slacks: per m or rad of servo error (translations,
+rotations), per rad/s of perceived rotation."""
 
 N_SLACK = 9
 """Slacks: the servo error of the six pose axes, then the perceived rotation (p, q, r)."""
