@@ -188,7 +188,10 @@ class RTIProblem:
         ``|u| <=`` Table I.  Measured on the
         takeoff and landing (9,302 QPs): the leg rows never bind, the servo rows on 73 QPs
         in four runs of consecutive frames, the box on 25; the length and pose-rate rows
-        (with the tilt bounds and the terminal rest) bind on most frames and are always posed."""
+        (with the tilt bounds and the terminal rest) bind on most frames and are always posed.
+        The perceived-rotation rows bind in runs of frames (the default run: every row posed
+        on 1275 of 5351 takeoff and 900 of 3951 landing frames); posing them always instead
+        gave the same median step time on the takeoff."""
         n = self.n
         return np.concatenate([np.arange(6 * n, 18 * n), np.arange(24 * n, self._n_rows()),
                                self._n_rows() + np.arange(6 * n)])
