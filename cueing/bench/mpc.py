@@ -45,8 +45,9 @@ __all__ = ["bench_mpc", "format_bench_mpc", "PROFILES", "TARGETS", "run_profile"
 PROFILES = ("takeoff", "landing", "turn", "pitch_doublet", "engine_failure", "turbulence",
             "jsbsim_c172p_takeoff")
 
-#: Targets of the MPC issue (2-core machine, dt = 0.01 s, horizon >= 2 s).
-TARGETS = {"solve_ms_median": ("<=", 5.0), "solve_ms_p99": ("<=", 10.0),
+#: Targets on the 2-core machine with nothing else running (dt = 0.01 s, horizon >= 2 s):
+#: issue 21's step times (the MPC issue's were 5 and 10 ms), the MPC issue's cues and limits.
+TARGETS = {"solve_ms_median": ("<=", 2.0), "solve_ms_p99": ("<=", 5.0),
            "score_ratio_vs_classical": ("<", 0.8), "limit_violations": ("==", 0),
            "limiter_interventions": ("==", 0)}
 
