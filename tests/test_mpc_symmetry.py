@@ -6,10 +6,11 @@ the symmetric plan is a saddle of the problem posed.  It becomes one when rotati
 platform's rate vector pays: a soft pitch-rate row violated at the slack price of 1e6, or a
 pitch-rate weight far above the yaw one, makes a little roll and yaw (which turn part of the
 Euler pitch rate into body yaw rate) worth more than the sway, roll and yaw errors they cost;
-the real-time iteration then grows the solver's 1e-11 lateral residue by orders of magnitude
-per frame (docs/mpc.md, "The per-axis targets against each other").  With the pitch-rate
-weights doubled this run reaches 0.097 m of sway (measured); at the shipped weights it stays
-at the residue (5.5e-8 m), and this test keeps it there with a margin of 180x.
+the real-time iteration then grows the solver's lateral residue (about 1e-6 in the plan's
+accelerations) by orders of magnitude per frame (docs/mpc.md, "The per-axis targets against
+each other").  With the pitch-rate weights doubled this run reaches 0.097 m of sway
+(measured); at the shipped weights it stays at the residue (5.5e-8 m), and this test keeps
+it there with a margin of 180x.
 """
 
 from __future__ import annotations
