@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -49,3 +51,21 @@ def test_the_sweep_on_the_pitch_doublet():
         assert r["ratio"] == pytest.approx(r["combined"] / ref["combined"], rel=1e-12)
         assert r["worse"] == worse_axes(r["score"], ref["score"])
         assert r["meets"] == (not r["worse"] and r["ratio"] <= COMBINED_TARGET)
+
+
+@pytest.mark.parametrize("module, argv, match", [
+    ("axis_tradeoff", ["--profiles", "takeoff,nope"], "found \\['nope'\\]"),
+    ("axis_tradeoff", ["--axes", "x"], "found \\['x'\\]"),
+    ("washout_table", ["--profiles", "nope"], "found \\['nope'\\]"),
+    ("washout_table", ["--washouts", "mpc,foo"], "found \\['foo'\\]"),
+    ("score_floor", ["--profiles", ""], "profiles: found \\[''\\]")])
+def test_the_bench_commands_refuse_bad_names_before_running(module, argv, match, capsys):
+    """A bad name is an argparse error naming it and what is allowed, not a traceback
+    after the first profiles have run."""
+    import importlib
+    mod = importlib.import_module(f"cueing.bench.{module}")
+    with pytest.raises(SystemExit) as exit_info:
+        mod.main(argv)
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err
+    assert re.search(match, err) and "expected" in err

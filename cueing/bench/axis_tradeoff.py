@@ -21,10 +21,10 @@ import argparse
 from ..constants import CUE_AXES
 from ..platform import Platform
 from ..washout import washout_params
-from .mpc import profile_cues
+from .mpc import check_profiles, profile_cues
 from .washout_table import WASHOUT_SETS, washout_row
 
-__all__ = ["COMBINED_TARGET", "ROTATION_AXES", "scaled_weights", "worse_axes", "tradeoff_rows",
+__all__ = ["COMBINED_TARGET", "ROTATION_AXES", "TOLERANCE", "scaled_weights", "worse_axes", "tradeoff_rows",
            "format_row", "main"]
 
 COMBINED_TARGET = 0.8
@@ -109,12 +109,13 @@ def main(argv=None):
           + " ".join(f"{x:>5s}" for x in CUE_AXES)
           + f" {'comb':>6s} {'ratio':6s} {'worse':14s} {'tilt':>5s} {'fb':>3s} {'false':>5s}")
     try:
+        profiles = check_profiles(a.profiles)
         axes, scales = tuple(a.axes.split(",")), [float(s) for s in a.scales.split(",")]
         for s in scales:
-            scaled_weights(axes, s)                 # checks both before any run
+            scaled_weights(axes, s)                 # checks all three before any run
     except ValueError as e:
-        ap.error(f"--axes {a.axes!r} --scales {a.scales!r}: {e}")
-    tradeoff_rows(a.profiles.split(","), axes, scales,
+        ap.error(f"--profiles {a.profiles!r} --axes {a.axes!r} --scales {a.scales!r}: {e}")
+    tradeoff_rows(profiles, axes, scales,
                   progress=lambda r: print(format_row(r), flush=True))
 
 

@@ -40,7 +40,8 @@ from ..runs.result import build_result
 from ..washout import ClassicalWashout
 from ..washout.mpc import MPCParams, MPCWashout
 
-__all__ = ["bench_mpc", "format_bench_mpc", "PROFILES", "TARGETS", "run_profile"]
+__all__ = ["bench_mpc", "format_bench_mpc", "PROFILES", "TARGETS", "run_profile",
+           "check_profiles"]
 
 PROFILES = ("takeoff", "landing", "turn", "pitch_doublet", "engine_failure", "turbulence",
             "jsbsim_c172p_takeoff")
@@ -50,6 +51,17 @@ PROFILES = ("takeoff", "landing", "turn", "pitch_doublet", "engine_failure", "tu
 TARGETS = {"solve_ms_median": ("<=", 2.0), "solve_ms_p99": ("<=", 5.0),
            "score_ratio_vs_classical": ("<", 0.8), "limit_violations": ("==", 0),
            "limiter_interventions": ("==", 0)}
+
+
+def check_profiles(names) -> list:
+    """``names`` (a comma-separated str or a sequence) as a list of benchmark profiles;
+    ValueError naming the unknown ones and the allowed :data:`PROFILES`."""
+    names = [n.strip() for n in names.split(",")] if isinstance(names, str) else list(names)
+    unknown = [n for n in names if n not in PROFILES]
+    if unknown or not names:
+        raise ValueError(f"profiles: found {unknown or names}; expected some of "
+                         f"{', '.join(PROFILES)}")
+    return names
 
 
 def profile_cues(name: str, dt: float):

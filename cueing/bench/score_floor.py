@@ -30,7 +30,7 @@ import numpy as np
 from ..constants import G
 from ..perception.thresholds import PERCEPTION_THRESHOLDS
 from ..platform import Platform
-from .mpc import PROFILES, profile_cues
+from .mpc import PROFILES, check_profiles, profile_cues
 
 __all__ = ["WINDOWS", "heave_score_floor", "main"]
 
@@ -67,12 +67,16 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m cueing.bench.score_floor")
     ap.add_argument("--profiles", default=",".join(PROFILES))
     a = ap.parse_args(argv)
+    try:
+        profiles = check_profiles(a.profiles)
+    except ValueError as e:
+        ap.error(f"--profiles {a.profiles!r}: {e}")
     v_max = float(Platform.langley().limits.velocity[2])
     print(f"heave score floor of a level Langley platform (heave rate {v_max} m/s); "
           "combined floor = heave floor / sqrt(6)")
     print(f"{'profile':22s} {'heave floor':>11s} {'window s':>8s} {'at rest':>7s} "
           f"{'combined floor':>14s}")
-    for name in a.profiles.split(","):
+    for name in profiles:
         _, f, _ = profile_cues(name, 0.01)
         floor, window = heave_score_floor(f[:, 2], 0.01, v_max)
         rest = math.sqrt(np.mean((f[:, 2] + G) ** 2)) / PERCEPTION_THRESHOLDS[2]

@@ -40,7 +40,7 @@ from ..perception.thresholds import PERCEPTION_THRESHOLDS
 from ..platform import Platform
 from ..washout import build_washout, washout_params
 from ..yamlio import load_yaml
-from .mpc import PROFILES, profile_cues, run_profile
+from .mpc import PROFILES, check_profiles, profile_cues, run_profile
 
 __all__ = ["WASHOUT_SETS", "TUNED", "false_rotation_frames", "washout_row", "washout_table", "format_table", "main"]
 
@@ -147,7 +147,16 @@ def main(argv=None):
     ap.add_argument("--washouts", default=",".join(WASHOUT_SETS))
     ap.add_argument("--json", default=None, help="also write the rows to this JSON file")
     a = ap.parse_args(argv)
-    rows = washout_table(a.profiles.split(","), a.washouts.split(","),
+    washouts = a.washouts.split(",")
+    unknown = [w for w in washouts if w not in WASHOUT_SETS]
+    try:
+        profiles = check_profiles(a.profiles)
+    except ValueError as e:
+        ap.error(f"--profiles {a.profiles!r}: {e}")
+    if unknown:
+        ap.error(f"--washouts {a.washouts!r}: found {unknown}; expected some of "
+                 f"{', '.join(WASHOUT_SETS)}")
+    rows = washout_table(profiles, washouts,
                          progress=lambda r: print(format_row(r), flush=True))
     print(format_table(rows))
     if a.json:
