@@ -50,6 +50,7 @@ TUNED = {"classical": _TUNE / "classical_langley_best.yaml",
          "optimal": _TUNE / "optimal_langley_best.yaml"}
 
 #: The washouts of the table: name -> (type, params or "tuned": the type's TUNED file).
+#: ``mpc_preview`` is the shipped MPC with ``preview: true``, what an offline run may use.
 WASHOUT_SETS = {
     "classical": ("classical", None),
     "classical_tuned": ("classical", "tuned"),
@@ -57,6 +58,7 @@ WASHOUT_SETS = {
     "optimal_tuned": ("optimal", "tuned"),
     "adaptive": ("adaptive", None),
     "mpc": ("mpc", None),
+    "mpc_preview": ("mpc", {"preview": True}),   # offline only: the profile ahead (the oracle)
 }
 
 
