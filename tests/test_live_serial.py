@@ -181,15 +181,9 @@ def live_session(device, **output):
 
 
 def run_with(session, action):
-    done = threading.Event()
-    threads = [threading.Thread(target=source, args=(session, done)),
-               threading.Thread(target=action)]
-    for th in threads:
-        th.start()
-    session.run()
-    done.set()
-    for th in threads:
-        th.join(timeout=30)
+    from test_live_session import drive
+
+    drive(session, source, action)
 
 
 def test_a_session_on_the_serial_link(pty, tmp_path):

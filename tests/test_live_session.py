@@ -47,6 +47,20 @@ def source(session, done, stop_at=150, gap=(60, 110), gain=None):
     out.close()
 
 
+def drive(session, feed, *others, **feed_kwargs):
+    """Run ``session`` with ``feed(session, done, **feed_kwargs)`` (a source that sends
+    until ``done``) and the callables ``others`` on threads beside it; each bounded."""
+    done = threading.Event()
+    threads = [threading.Thread(target=feed, args=(session, done), kwargs=feed_kwargs)]
+    threads += [threading.Thread(target=f) for f in others]
+    for th in threads:
+        th.start()
+    session.run()
+    done.set()
+    for th in threads:
+        th.join(timeout=30)
+
+
 @pytest.fixture(scope="module")
 def session_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("live")
@@ -71,16 +85,7 @@ def session_run(tmp_path_factory):
             if "final" in frame.flags:
                 return
 
-    done = threading.Event()
-    threads = [threading.Thread(target=receive),
-               threading.Thread(target=source, args=(session, done),
-                                kwargs={"gain": "gain fy 0"})]
-    for th in threads:
-        th.start()
-    session.run()
-    done.set()
-    for th in threads:
-        th.join(timeout=30)
+    drive(session, source, receive, gain="gain fy 0")
     rig.close()
     result, folder = write_live_dir(session, out)
     return session, frames, result, folder

@@ -30,14 +30,14 @@ def _record(wash, frames, start=0):
     t, f, w = (np.asarray(a)[:frames] for a in (cues.t, cues.specific_force,
                                                  cues.angular_velocity))
     qps = []
-    assemble = wash.problem.assemble
+    complete = wash.problem.complete
 
-    def spy(*args):
-        out = assemble(*args)
-        qps.append(tuple(np.array(a, copy=True) for a in out))
+    def spy(prep, *args):                        # every QP solved: its prepared part, the rest
+        grad, lba, uba = out = complete(prep, *args)
+        qps.append(tuple(np.array(a, copy=True) for a in (prep.H, grad, prep.A, lba, uba)))
         return out
 
-    wash.problem.assemble = spy
+    wash.problem.complete = spy
     wash.run(t, f, w)
     return qps[start:], wash
 

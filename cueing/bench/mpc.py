@@ -7,8 +7,11 @@ takeoff):
 1. the Figure 6 loop of the default run (the servo-rate stage at ``SERVO_SPEC_FRACTION``,
    limiter with a 0.01 m margin, 8 Hz servo with a 5 ms delay, one-iteration inverse,
    feedback) with the MPC washout, paced in real time by
-   default: the wall time of every washout step, fallbacks, predicted or executed lengths
-   outside the stroke, limiter interventions and the cueing metrics;
+   default: the wall time of every washout step (the feedback phase of the real-time
+   iteration: cues in, command out) and of the preparation the loop makes between frames
+   (:meth:`~cueing.washout.mpc.MPCWashout.prepare`; ``work_ms_*``: the two per frame),
+   fallbacks, predicted or executed lengths outside the stroke, limiter interventions and
+   the cueing metrics;
 2. the same loop with the classical washout (SIMONA set) for the perceived-motion RMS error;
 3. on the first profile, ``baseline_frames`` frames from ``baseline_start`` (the takeoff's
    thrust build-up) of the straightforward formulation of the same problem (CasADi Opti +
@@ -166,12 +169,23 @@ def _profile_row(platform, mpc, name, dt, paced):
             "delay_mpc": _nan_none(res_m.metrics.delay),
             "delay_classical": _nan_none(res_c.metrics.delay),
             "solve_ms_median": summ["solve_ms_median"], "solve_ms_p99": summ["solve_ms_p99"],
-            "solve_ms_max": summ["solve_ms_max"], "fallbacks": summ["fallbacks"],
+            "solve_ms_max": summ["solve_ms_max"],
+            "prepare_ms_median": summ["prepare_ms_median"], "prepare_ms_p99": summ["prepare_ms_p99"],
+            "fallbacks": summ["fallbacks"],
             "fallback_causes": summ["fallback_causes"],
             "fallback_actions": summ["fallback_actions"], "limit_violations": viol,
             "limiter_interventions_mpc": int_m, "limiter_interventions_classical": int_c,
             "min_stroke_margin_mpc": float(min(L.min() - lo, hi - L.max())),
-            "wall_s": time.perf_counter() - t0}, list(mpc.solve_ms)
+            "wall_s": time.perf_counter() - t0}, (list(mpc.solve_ms), _work_ms(mpc))
+
+
+def _work_ms(mpc):
+    """Per frame the step and the preparation made for it (ms), when every step of the run
+    but the last was followed by one (the loop's pattern); else None."""
+    s, p = mpc.solve_ms, mpc.prepare_ms
+    if len(p) != len(s):
+        return None
+    return [a + b for a, b in zip(s, [0.0] + p[:-1])]
 
 
 def bench_mpc(dt: float = 0.01, params=None, profiles=PROFILES, baseline_frames: int = 300,
@@ -181,23 +195,27 @@ def bench_mpc(dt: float = 0.01, params=None, profiles=PROFILES, baseline_frames:
     ``paced`` (default) runs the MPC loop in real time, one frame per ``dt`` with the host
     sleeping between frames (:class:`Pacer`), as it runs on a simulator; ``paced=False``
     runs the frames back to back (a CPU-bound process, which a loaded machine preempts
-    more often).  The step times are the washout's own in both cases.
+    more often).  The step times are the washout's own in both cases (the preparation
+    between frames apart: ``prepare_ms_*``, ``work_ms_*``).
     ``progress(row)`` is called after each profile with its row of ``result["profiles"]``.
     """
     platform = Platform.langley()
     params = MPCParams.model_validate(params or {}).model_dump()
     mpc = MPCWashout(dt, params, platform=platform, realtime=True)   # the deadline counts
-    rows, ms = [], []
+    rows, ms, work = [], [], []
     for name in profiles:
-        row, times = _profile_row(platform, mpc, name, dt, paced)
+        row, (times, frame_work) = _profile_row(platform, mpc, name, dt, paced)
         rows.append(row)
         ms.extend(times)
+        work = None if work is None or frame_work is None else work + frame_work
         if progress is not None:
             progress(row)
     base_ms, same_ms = _baseline(platform, dt, params, profile_cues(profiles[0], dt),
                                  baseline_frames, baseline_start)
     ms = np.asarray(ms)
     med = float(np.median(ms))
+    work = np.asarray(ms if work is None else work)
+    med_work = float(np.median(work))
     causes: dict = {}
     for r in rows:
         for k, c in r["fallback_causes"].items():
@@ -207,13 +225,15 @@ def bench_mpc(dt: float = 0.01, params=None, profiles=PROFILES, baseline_frames:
             "solver": params["solver"], "preview": params["preview"], "paced": paced,
             "frames": int(ms.size), "solve_ms_median": med,
             "solve_ms_p99": float(np.percentile(ms, 99)), "solve_ms_max": float(ms.max()),
+            "work_ms_median": med_work, "work_ms_p99": float(np.percentile(work, 99)),
+            "work_ms_max": float(work.max()),
             "fallbacks": sum(r["fallbacks"] for r in rows), "fallback_causes": causes,
             "limit_violations": sum(r["limit_violations"] for r in rows),
             "limiter_interventions": sum(r["limiter_interventions_mpc"] for r in rows),
             "baseline_solve_ms_median": base_ms, "baseline_frames": baseline_frames,
             "baseline_profile": profiles[0], "baseline_start_frame": baseline_start,
             "solve_ms_median_baseline_frames": same_ms,
-            "speedup_vs_baseline": base_ms / med, "speedup_same_frames": base_ms / same_ms,
+            "speedup_vs_baseline": base_ms / med_work, "speedup_same_frames": base_ms / same_ms,
             "score_ratio_vs_classical": total["mpc"] / total["classical"],
             "profiles": rows, "targets": {k: list(v) for k, v in TARGETS.items()}}
 
@@ -233,7 +253,9 @@ def format_bench_mpc(result) -> str:
                      f"{r['solve_ms_max']:7.2f} {r['fallbacks']:5d} {r['limit_violations']:4d} "
                      f"{r['limiter_interventions_mpc']:4d}")
     lines.append(f"all: median {result['solve_ms_median']:.2f} ms, p99 "
-                 f"{result['solve_ms_p99']:.2f} ms, max {result['solve_ms_max']:.2f} ms; "
+                 f"{result['solve_ms_p99']:.2f} ms, max {result['solve_ms_max']:.2f} ms "
+                 f"(the step, cues to command); with the preparation between frames median "
+                 f"{result['work_ms_median']:.2f} ms, p99 {result['work_ms_p99']:.2f} ms; "
                  f"baseline (Opti + ipopt) {result['baseline_solve_ms_median']:.1f} ms, "
                  f"speedup {result['speedup_vs_baseline']:.1f}x; "
                  f"score ratio vs classical {result['score_ratio_vs_classical']:.3f}; "

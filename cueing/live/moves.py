@@ -48,6 +48,12 @@ class StateMotion:
                 self._start_return() if self._from_stop else self._start_settle()
         self._from_stop = state == "stopping"
 
+    def prepare(self):
+        """After a frame's command is out: the loop's preparation of its next frame (the
+        MPC's, :meth:`cueing.motion.loop.Figure6Loop.prepare`), while the loop runs."""
+        if self._looping:
+            self.s.loop.prepare()
+
     def _park_ramp(self, sub, target):
         """A park's ramp from where the output guard is to ``target`` at ``park_speed``."""
         s = self.s

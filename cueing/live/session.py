@@ -301,6 +301,7 @@ class LiveSession:
             self._status(L)
             if self.operator.finished:
                 return
+            self.motion.prepare()                         # the command is out: ready the next
             if self.operator.state != state:              # a state's motion ended
                 state = self.operator.state
                 self.motion.enter(state)

@@ -226,6 +226,16 @@ class Figure6Loop:
         req, pose_cmd, L_cmd, L_act, L_meas, est = self._frame(t, f, w, neutral)
         return req, pose_cmd - neutral, L_cmd, L_act, L_meas, est
 
+    def prepare(self):
+        """Between frames, once a frame's command is out: the washout's preparation of the
+        next frame (the MPC's real-time-iteration preparation phase,
+        :meth:`cueing.washout.mpc.MPCWashout.prepare`), which leaves the next :meth:`step`
+        less to do after its cues arrive.  Changes no result; nothing for the other
+        washouts.  :meth:`run` calls it after every frame."""
+        prepare = getattr(self.washout, "prepare", None)
+        if prepare is not None:
+            prepare()
+
     def run(self, t, f, w, progress=None) -> LoopRecord:
         """Run the loop over cue histories t (N,), f, w (N, 3); returns a :class:`LoopRecord`.
 
@@ -253,6 +263,7 @@ class Figure6Loop:
                 table[k] = concat(row + (frame_signals(),) if signals else row)
                 frame_ns[k] = time.perf_counter_ns() - t0
                 rec.completed = k + 1
+                self.prepare()                   # the command is out: ready the next frame
                 if progress is not None:
                     progress(k + 1, n)
         except Exception as exc:                # keep what was computed, say what failed

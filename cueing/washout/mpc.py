@@ -173,6 +173,8 @@ class MPCWashout:
         self.limit_violations = {"predicted": 0, "executed": 0}
         self.iterations_extra = 0                       # second SQP iterations done
         self.solve_ms: list = []
+        self.prepare_ms: list = []
+        self._prepared = None                           # (frame, U_bar, Prepared) ahead
         self._iters = 0
         self._inside = True
         self._last = [0.0] * 9
@@ -241,16 +243,44 @@ class MPCWashout:
                 p0 = p0 + self.params.feedback_gain * (fb - p0)
         return p0, self._v
 
-    def _solve(self, t0, p0, v0, U_bar, ref):
+    def prepare(self):
+        """The real-time iteration's preparation phase: linearise and factor the next
+        frame's QP about the shifted plan from the predicted state, all that the next cue
+        does not enter (``RTIProblem.prepare``), leaving :meth:`step` the feedback phase.
+        For a host to call once a frame's command is out (the Figure 6 loop does); timed
+        in :attr:`prepare_ms`.  A step with nothing prepared for its frame and state (a
+        ``feedback_gain`` that moved it) prepares itself, to the same result."""
+        if self._prepared is not None or not hasattr(self.problem, "prepare"):
+            return
+        t0 = time.perf_counter()
+        U_bar = self._shifted_plan()
+        try:
+            prep = self.problem.prepare(self._p, self._v, self._u, U_bar, self._xs)
+        except Exception:  # noqa: BLE001 -- the step prepares again and reports what fails
+            return
+        self._prepared = (self._k, self._p, U_bar, prep)
+        self.prepare_ms.append((time.perf_counter() - t0) * 1e3)
+
+    def _take_prepared(self, p0):
+        """(U_bar, Prepared) of :meth:`prepare` if made for this frame and state, else
+        (the shifted plan, None)."""
+        ahead, self._prepared = self._prepared, None
+        if ahead is not None and ahead[0] == self._k and ahead[1] is p0:
+            return ahead[2], ahead[3]
+        return self._shifted_plan(), None
+
+    def _solve(self, t0, p0, v0, U_bar, ref, prepared=None):
         """Real-time iterations: one QP, another about its answer while its true predicted
         lengths leave the stroke (and, in real time, 30 % of the deadline is left).
-        Returns (solution, cause or None)."""
+        ``prepared``: the first QP's :meth:`prepare`.  Returns (solution, cause or None)."""
         sol = None
         lin = U_bar
         self._iters = 0
         for it in range(self.params.max_iterations):
+            extra = {} if prepared is None or it else {"prepared": prepared}
             try:
-                sol = self.problem.solve(p0, v0, self._u, lin, (self._xs, self._xa), ref)
+                sol = self.problem.solve(p0, v0, self._u, lin, (self._xs, self._xa), ref,
+                                         **extra)
             except Exception as exc:  # noqa: BLE001 -- a solver must never stop the loop
                 return None, f"solver: {type(exc).__name__}"
             if not sol.success:
@@ -289,8 +319,8 @@ class MPCWashout:
         t0 = time.perf_counter()
         c_ac = self._ac_cue(check_cue(f, "f"), check_cue(w, "w"))
         p0, v0 = self._initial_state(feedback)
-        U_bar = self._shifted_plan()
-        sol, cause = self._solve(t0, p0, v0, U_bar, self._reference(c_ac))
+        U_bar, prepared = self._take_prepared(p0)
+        sol, cause = self._solve(t0, p0, v0, U_bar, self._reference(c_ac), prepared)
         late = self.realtime and (time.perf_counter() - t0) * 1e3 > self.params.deadline_ms
         if cause is None and late:
             cause = "late"
@@ -313,6 +343,7 @@ class MPCWashout:
         """Plan for what this servo (a ``ServoParams``) tracks: see
         :mod:`cueing.washout.mpc_servo` (the run path passes the run's servo)."""
         self.problem.set_servo(servo)
+        self._prepared = None
 
     def _check_prediction(self):
         """Count a solved plan whose true lengths at a grid point leave the stroke (the
@@ -344,8 +375,11 @@ class MPCWashout:
         return list(self._last)
 
     def summary(self) -> dict:
-        """Fallback count, causes and actions, limit violations, solve-time statistics."""
+        """Fallback count, causes and actions, limit violations, step-time statistics
+        (``solve_ms_*``: :meth:`step`, the cues-to-command latency) and those of the
+        preparations between frames (``prepare_ms_*``, 0 when none was made)."""
         ms = np.asarray(self.solve_ms) if self.solve_ms else np.zeros(1)
+        pm = np.asarray(self.prepare_ms)
         return {"type": "mpc", "frames": len(self.solve_ms), "fallbacks": self.fallbacks,
                 "fallback_causes": dict(self.fallback_causes),
                 "fallback_actions": dict(self.fallback_actions),
@@ -354,6 +388,8 @@ class MPCWashout:
                 "solve_ms_median": float(np.median(ms)),
                 "solve_ms_p99": float(np.percentile(ms, 99)),
                 "solve_ms_max": float(ms.max()),
+                "prepare_ms_median": float(np.median(pm)) if self.prepare_ms else 0.0,
+                "prepare_ms_p99": float(np.percentile(pm, 99)) if self.prepare_ms else 0.0,
                 "solver": self.params.solver, "horizon_s": round(float(self.grid.tau[-1]), 9),
                 "knots": self.grid.n}
 

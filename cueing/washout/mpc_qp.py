@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg.lapack as lapack
 
-__all__ = ["ConicBuffers", "DirectQP", "LDPQP", "ROW_TOL", "small_matmul"]
+__all__ = ["ConicBuffers", "DirectQP", "LDPQP", "ROW_TOL", "small_matmul", "solver_options"]
 
 ROW_TOL = 1e-6
 """Violation of a left-out row that is still accepted (daqp's default ``primal_tol``)."""
@@ -41,6 +41,20 @@ _ONE_THREAD = 262144
 4 x 65536): the QP's products (72 x 72 x m) are above it, and on a loaded 2-core machine a
 second BLAS thread that is not scheduled makes the caller wait (measured: 360 x 78 x 78 in
 3 ms threaded against 0.35 ms on one thread, load average 9)."""
+
+
+def solver_options(name: str) -> dict:
+    """CasADi ``conic`` options of a QP solver: quiet, no exception on failure."""
+    if name == "qpoases":
+        return {"printLevel": "none", "sparse": False, "hessian_type": "posdef",
+                "error_on_fail": False}
+    if name == "osqp":
+        return {"osqp": {"verbose": False, "eps_abs": 1e-6, "eps_rel": 1e-6,
+                         "max_iter": 4000, "polish": True},
+                "warm_start_primal": True, "warm_start_dual": True, "error_on_fail": False}
+    if name == "daqp":
+        return {"error_on_fail": False}
+    raise ValueError(f"solver: expected one of qpoases, daqp, osqp, found {name!r}")
 
 
 def small_matmul(A, B):
@@ -98,12 +112,16 @@ class DirectQP:
         self.lam_a, self.lam_x = np.zeros(nc), np.zeros(nv)
         self.full_solves = 0
 
-    def solve(self, H, g, A, lba, uba, lbx, ubx, x0=None):
-        """Solve (x0: the primal warm start, None for a cold start); returns (x, ok, status)."""
+    def prepare(self, H, A):
+        """Hand over the QP's matrices (the preparation phase)."""
+        np.copyto(self.c.H, H)
+        np.copyto(self.c.A, A)
+
+    def solve_prepared(self, g, lba, uba, lbx, ubx, x0=None):
+        """Solve with the matrices of the last :meth:`prepare` (x0: the primal warm start,
+        with the kept multipliers; None for a cold start); returns (x, ok, status)."""
         c = self.c
         inp = c.inp
-        np.copyto(c.H, H)
-        np.copyto(c.A, A)
         inp["g"][:], inp["lba"][:], inp["uba"][:] = g, lba, uba
         inp["lbx"][:], inp["ubx"][:] = lbx, ubx
         if x0 is None:
@@ -113,6 +131,11 @@ class DirectQP:
             inp["lam_a0"][:], inp["lam_x0"][:] = self.lam_a, self.lam_x
         ok, status = c()
         return c.out["x"].copy(), ok, status
+
+    def solve(self, H, g, A, lba, uba, lbx, ubx, x0=None):
+        """Solve (x0: the primal warm start, None for a cold start); returns (x, ok, status)."""
+        self.prepare(H, A)
+        return self.solve_prepared(g, lba, uba, lbx, ubx, x0)
 
     def keep_duals(self):
         """Keep the last solve's multipliers for the next warm start."""
@@ -164,23 +187,32 @@ class LDPQP:
         self.full_solves = self.resolves = 0
         self._last = None
 
-    def _transform(self, H, g):
-        """``R^-1`` (nu, nu) of ``H_u = R^T R`` and the gradient in ``z``."""
+    def prepare(self, H, A):
+        """Factor ``H_u = R^T R`` (``R^-1 = L^-T``, LAPACK) and write the rows of the first
+        solve in ``z`` (``A_u R^-1``) into its conic (the preparation phase); the rows
+        with every row are written only when that solve is needed."""
         L = np.linalg.cholesky(H[:self.nu, :self.nu])
         Linv, info = lapack.dtrtri(L, lower=1)
         if info != 0:
             raise np.linalg.LinAlgError(f"dtrtri: info {info}")
-        return Linv.T, np.concatenate([Linv @ g[:self.nu], g[self.nu:]])  # R^-1 = L^-T
+        self._Linv, self._Rinv, self._A = Linv, Linv.T, A
+        self._rows_of(self.conics[0], self.kept)
+        self._every_written = False
 
-    def _solve_rows(self, c, rows, Rinv, gz, bounds, A, warm):
-        """Solve on the conic ``c`` with the rows ``rows``; returns (x, ok, status)."""
-        nu, nc = self.nu, self.nc
-        inp, k = c.inp, int(np.searchsorted(rows, nc))   # rows of A, then box rows
-        Ar = A[rows[:k]]
+    def _rows_of(self, c, rows):
+        """Write the rows ``rows`` of ``[A; box]`` in ``z`` into the conic ``c``."""
+        nu, nc, Rinv = self.nu, self.nc, self._Rinv
+        k = int(np.searchsorted(rows, nc))                # rows of A, then box rows
+        Ar = self._A[rows[:k]]
         c.A[:k, :nu] = small_matmul(Ar[:, :nu], Rinv)
         c.A[:k, nu:] = Ar[:, nu:]
         c.A[k:, :nu] = Rinv[rows[k:] - nc]
         c.A[k:, nu:] = 0.0
+
+    def _solve_rows(self, c, rows, gz, bounds, warm):
+        """Solve on the conic ``c`` (its rows written) with the rows ``rows``; returns
+        (x, ok, status)."""
+        nu, inp = self.nu, c.inp
         inp["g"][:] = gz
         inp["lba"][:], inp["uba"][:] = bounds[0][rows], bounds[1][rows]
         inp["lbx"][nu:], inp["ubx"][nu:] = bounds[2], bounds[3]
@@ -192,27 +224,35 @@ class LDPQP:
         ok, status = c()
         z = c.out["x"]
         self._last = (c, rows)
-        return np.concatenate([Rinv @ z[:nu], z[nu:]]), ok, status
+        return np.concatenate([self._Rinv @ z[:nu], z[nu:]]), ok, status
 
-    def solve(self, H, g, A, lba, uba, lbx, ubx, x0=None):
-        """Solve (``x0`` None: cold start, else warm from the kept duals; its value is not
-        used, daqp starts from the duals); returns (x, ok, status).
+    def solve_prepared(self, g, lba, uba, lbx, ubx, x0=None):
+        """Solve with the last :meth:`prepare`'s matrices (``x0`` None: cold start, else
+        warm from the kept duals; its value is not used, daqp starts from the duals);
+        returns (x, ok, status).
 
         The rows left out are posed too when one of them bound in the last solve kept."""
-        nu, warm = self.nu, x0 is not None
-        Rinv, gz = self._transform(H, g)
+        nu, warm, A = self.nu, x0 is not None, self._A
+        gz = np.concatenate([self._Linv @ g[:nu], g[nu:]])
         bounds = (np.concatenate([lba, lbx[:nu]]), np.concatenate([uba, ubx[:nu]]),
                   lbx[nu:], ubx[nu:])
         every = warm and bool(np.any(self.lam_rows[self.optional]))
         if not every:
-            x, ok, status = self._solve_rows(self.conics[0], self.kept, Rinv, gz, bounds, A,
-                                             warm)
+            x, ok, status = self._solve_rows(self.conics[0], self.kept, gz, bounds, warm)
             if not ok or self._meets(x, A, bounds):
                 return x, ok, status
             self.resolves += 1                          # a left-out row binds: every row
             self.keep_duals()
         self.full_solves += 1
-        return self._solve_rows(self.conics[1], self.every, Rinv, gz, bounds, A, True)
+        if not self._every_written:
+            self._rows_of(self.conics[1], self.every)
+            self._every_written = True
+        return self._solve_rows(self.conics[1], self.every, gz, bounds, True)
+
+    def solve(self, H, g, A, lba, uba, lbx, ubx, x0=None):
+        """:meth:`prepare` then :meth:`solve_prepared`; returns (x, ok, status)."""
+        self.prepare(H, A)
+        return self.solve_prepared(g, lba, uba, lbx, ubx, x0)
 
     def _meets(self, x, A, bounds):
         """The left-out rows hold at ``x`` (to :data:`ROW_TOL`)."""

@@ -63,10 +63,10 @@ import numpy as np
 from ..perception.thresholds import PERCEPTION_THRESHOLDS
 from .mpc_model import GridMaps, KinematicFunctions, PerceptionMaps, prediction_grid
 from ..platform.actuators import ServoParams
-from .mpc_qp import DirectQP, LDPQP, small_matmul
+from .mpc_qp import DirectQP, LDPQP, small_matmul, solver_options
 from .mpc_servo import ServoRows
 
-__all__ = ["RTIProblem", "QPSolution", "solver_options", "perceived_rotation_bounds",
+__all__ = ["RTIProblem", "Prepared", "QPSolution", "solver_options", "perceived_rotation_bounds",
            "PENALTY", "N_SLACK", "SERVO_BLOCKS"]
 
 PENALTY = 1e6
@@ -80,20 +80,6 @@ SERVO_BLOCKS = 6
 """Block ends with servo-error rows (0.2 s of horizon at the defaults)."""
 
 
-def solver_options(name: str) -> dict:
-    """CasADi ``conic`` options of a QP solver: quiet, no exception on failure."""
-    if name == "qpoases":
-        return {"printLevel": "none", "sparse": False, "hessian_type": "posdef",
-                "error_on_fail": False}
-    if name == "osqp":
-        return {"osqp": {"verbose": False, "eps_abs": 1e-6, "eps_rel": 1e-6,
-                         "max_iter": 4000, "polish": True},
-                "warm_start_primal": True, "warm_start_dual": True, "error_on_fail": False}
-    if name == "daqp":
-        return {"error_on_fail": False}
-    raise ValueError(f"solver: expected one of qpoases, daqp, osqp, found {name!r}")
-
-
 class QPSolution:
     """One frame's QP result: ``U`` (N, 6), ``success``, ``status`` (str), ``slack`` (9,)."""
 
@@ -102,6 +88,21 @@ class QPSolution:
     def __init__(self, U, success, status, slack=None):
         self.U, self.success, self.status = U, success, status
         self.slack = np.zeros(N_SLACK) if slack is None else slack
+
+
+class Prepared:
+    """What :meth:`RTIProblem.prepare` keeps for :meth:`RTIProblem.complete`: ``H``
+    (nv, nv), ``A`` (nc, nv), the gradient's state part ``g_const`` and maps ``Mt``,
+    ``Mc`` (6N, 6N), the affine cues ``c`` and perceived cues ``y_sim`` with zero input
+    (6N,), the length rows' offset ``off`` and leg rates ``Jv0`` (6N,), the initial rate
+    ``v0`` (6,) and the servo rows' bounds ``lb_soft``, ``ub_soft``."""
+
+    __slots__ = ("H", "A", "g_const", "Mt", "Mc", "c", "y_sim", "off", "Jv0", "v0",
+                 "lb_soft", "ub_soft")
+
+    def __init__(self, *values):
+        for name, value in zip(self.__slots__, values, strict=True):
+            setattr(self, name, value)
 
 
 def perceived_rotation_bounds(y_ac, fraction: float):
@@ -300,76 +301,97 @@ class RTIProblem:
         hi[-6:] = lo[-6:] = 0.0                           # terminal rest
         return lo, hi
 
-    def perceived_rows(self, OcGc, y_sim, y_ac):
-        """The perceived-rotation rows: ``Mp`` (3N, 6N) and bounds (lo, hi) (3N,) on
-        ``Mp U`` at the block ends, from the perception map of the input ``OcGc``
-        (6N, 6N) and the perceived cues with zero input ``y_sim`` and of the aircraft
-        ``y_ac`` (6N,) (:func:`perceived_rotation_bounds`)."""
+    def perceived_bounds(self, y_sim, y_ac):
+        """Bounds (lo, hi) (3N,) of the perceived-rotation rows ``OcGc[rot] U`` (the
+        perception map of the input at the block ends' p, q, r), from the perceived cues
+        with zero input ``y_sim`` and of the aircraft ``y_ac`` (6N,)
+        (:func:`perceived_rotation_bounds`)."""
         rot = self._rot
         lo, hi = perceived_rotation_bounds(y_ac[rot].reshape(self.n, 3),
                                            self.params.false_rotation_fraction)
-        return OcGc[rot], lo.ravel() - y_sim[rot], hi.ravel() - y_sim[rot]
+        return lo.ravel() - y_sim[rot], hi.ravel() - y_sim[rot]
 
-    def assemble(self, p0, v0, u_prev, U_bar, vest, c_ac):
-        """QP data (H, g, A, lba, uba) for the state, the plan and the reference.
-
-        ``vest`` is the simulator's and the aircraft's vestibular states (nx,) each,
-        ``c_ac`` the aircraft cues over the horizon (N, 6), ``f`` relative to ``(0, 0, -g)``.
-        """
+    def prepare(self, p0, v0, u_prev, U_bar, x_sim) -> "Prepared":
+        """The part of the QP the aircraft's cue does not enter (the real-time iteration's
+        preparation phase): the linearisations, ``H``, ``A`` and what the gradient and the
+        bounds need of them, for the state (p0, v0), the last input, the plan ``U_bar``
+        and the simulator's vestibular state ``x_sim`` (nx,).  The QP solver's own part
+        (the daqp factorisation of ``H``) is prepared too."""
         g, n = self.grid, self.n
         _, L, J, (u_l, p_l, v_l), (c, Ja, Jq, Jv) = self.linearise(p0, v0, u_prev, U_bar)
         A_soft, lb_soft, ub_soft = self.soft_rows(v0, u_prev)
         Gc = self._blocks(Jq, g.Sm) + self._blocks(Jv, g.Svm)
         idx = np.arange(n)
         Gc.reshape(n, 6, n, 6)[idx, :, idx, :] += Ja
-        Ub = U_bar.ravel()
         _, _, Pm_free = g.free(p0, v0)
         c = c - self._c_ref                              # f relative to (0, 0, -g)
         c = c - np.einsum("iab,ib->ia", Ja, u_l) + np.einsum("iab,ib->ia", Jq, Pm_free - p_l) \
             + np.einsum("iab,ib->ia", Jv, v0 - v_l)      # c(U) = c + Gc U, exactly affine
         perc = self.perc
         OcGc = small_matmul(perc.Oc, Gc)
-        y_sim = perc.Ox @ vest[0] + perc.Oc @ c.ravel()  # perceived, zero input
-        y_ac = perc.Ox @ vest[1] + perc.Oc @ c_ac.ravel()
+        y_sim = perc.Ox @ x_sim + perc.Oc @ c.ravel()    # perceived, zero input
         Mt = self.w_track[:, None] * OcGc
-        mt = self.w_track * (y_sim - y_ac)
         nu = 6 * n
         H = np.eye(nu + N_SLACK)                          # s^2 on the slacks
         Mc = self.w_cue[:, None] * Gc                     # the cues themselves, unfiltered
-        mc = self.w_cue * (c.ravel() - c_ac.ravel())
         H[:nu, :nu] = self.H_const + small_matmul(Mt.T, Mt) + small_matmul(Mc.T, Mc)
-        grad = np.concatenate([self._gradient_const(p0, v0, u_prev) + Mt.T @ mt + Mc.T @ mc,
-                               self.g_slack])
         A_len = self._blocks(J, g.Sp)
-        A_lv = self._blocks(J, g.Sv)
         A_la = np.zeros((6 * n, 6 * n))
         A_la.reshape(n, 6, n, 6)[idx, :, idx, :] = J
-        Jv0 = np.einsum("ila,a->il", J, v0).ravel()
-        off = A_len @ Ub - L.ravel()
-        vtab_lo, vtab = (b - np.tile(v0, n) for b in self.rate_bounds(v0, c_ac))
         A = self._A_all                                   # the soft rows never change
-        A[:6 * n, :nu], A[6 * n:12 * n, :nu], A[12 * n:18 * n, :nu] = A_len, A_lv, A_la
-        A[18 * n:24 * n, :nu] = self.SvF
+        A[:6 * n, :nu], A[6 * n:12 * n, :nu] = A_len, self._blocks(J, g.Sv)
+        A[12 * n:18 * n, :nu], A[18 * n:24 * n, :nu] = A_la, self.SvF
         top = 24 * n + A_soft.shape[0]
         A[24 * n:top] = A_soft
-        Mp, lo_p, hi_p = self.perceived_rows(OcGc, y_sim, y_ac)
-        A[top:top + 3 * n, :nu] = A[top + 3 * n:, :nu] = Mp
-        inf = np.full(3 * n, np.inf)
-        lba = np.concatenate([self.L_lo + off, -self.v_leg - Jv0,
-                              np.full(6 * n, -self.a_leg), vtab_lo, lb_soft, -inf, lo_p])
-        uba = np.concatenate([self.L_hi + off, self.v_leg - Jv0,
-                              np.full(6 * n, self.a_leg), vtab, ub_soft, hi_p, inf])
-        return H, grad, A, lba, uba
+        A[top:top + 3 * n, :nu] = A[top + 3 * n:, :nu] = OcGc[self._rot]
+        prep = Prepared(H, A, self._gradient_const(p0, v0, u_prev), Mt, Mc, c.ravel(),
+                        y_sim, A_len @ U_bar.ravel() - L.ravel(),
+                        np.einsum("ila,a->il", J, v0).ravel(), v0, lb_soft, ub_soft)
+        self.qp.prepare(H, A)
+        return prep
 
-    def solve(self, p0, v0, u_prev, U_bar, vest, c_ac, warm: bool = True) -> QPSolution:
+    def complete(self, prep: "Prepared", x_ac, c_ac):
+        """The rest of the QP for the aircraft (the feedback phase): gradient, lba, uba,
+        from its vestibular state ``x_ac`` (nx,) and its cues over the horizon ``c_ac``
+        (N, 6), ``f`` relative to ``(0, 0, -g)``."""
+        n, perc = self.n, self.perc
+        y_ac = perc.Ox @ x_ac + perc.Oc @ c_ac.ravel()
+        mt = self.w_track * (prep.y_sim - y_ac)
+        mc = self.w_cue * (prep.c - c_ac.ravel())
+        grad = np.concatenate([prep.g_const + prep.Mt.T @ mt + prep.Mc.T @ mc, self.g_slack])
+        vtab_lo, vtab = (b - np.tile(prep.v0, n) for b in self.rate_bounds(prep.v0, c_ac))
+        lo_p, hi_p = self.perceived_bounds(prep.y_sim, y_ac)
+        inf = np.full(3 * n, np.inf)
+        lba = np.concatenate([self.L_lo + prep.off, -self.v_leg - prep.Jv0,
+                              np.full(6 * n, -self.a_leg), vtab_lo, prep.lb_soft, -inf, lo_p])
+        uba = np.concatenate([self.L_hi + prep.off, self.v_leg - prep.Jv0,
+                              np.full(6 * n, self.a_leg), vtab, prep.ub_soft, hi_p, inf])
+        return grad, lba, uba
+
+    def assemble(self, p0, v0, u_prev, U_bar, vest, c_ac):
+        """QP data (H, g, A, lba, uba) for the state, the plan and the reference:
+        :meth:`prepare` then :meth:`complete`.
+
+        ``vest`` is the simulator's and the aircraft's vestibular states (nx,) each,
+        ``c_ac`` the aircraft cues over the horizon (N, 6), ``f`` relative to ``(0, 0, -g)``.
+        """
+        prep = self.prepare(p0, v0, u_prev, U_bar, vest[0])
+        grad, lba, uba = self.complete(prep, vest[1], c_ac)
+        return prep.H, grad, prep.A, lba, uba
+
+    def solve(self, p0, v0, u_prev, U_bar, vest, c_ac, warm: bool = True,
+              prepared: "Prepared | None" = None) -> QPSolution:
         """One real-time iteration: assemble and solve the QP, warm-started from ``U_bar``
         and the last solve's multipliers (:mod:`cueing.washout.mpc_qp`).  ``vest``: the
-        simulator's and the aircraft's vestibular states."""
-        H, grad, A, lba, uba = self.assemble(p0, v0, u_prev, U_bar, vest, c_ac)
+        simulator's and the aircraft's vestibular states.  ``prepared``: this frame's
+        :meth:`prepare` for the same (p0, v0, u_prev, U_bar, vest[0]), done ahead (the
+        last thing prepared: the QP solver holds its factorisation); None: prepare now."""
+        prep = self.prepare(p0, v0, u_prev, U_bar, vest[0]) if prepared is None else prepared
+        grad, lba, uba = self.complete(prep, vest[1], c_ac)
         x0 = np.concatenate([U_bar.ravel(), np.zeros(N_SLACK)]) if warm else None
-        x, ok, status = self.qp.solve(H, grad, A, lba, uba, self.lbx_all, self.ubx_all, x0)
+        x, ok, status = self.qp.solve_prepared(grad, lba, uba, self.lbx_all, self.ubx_all, x0)
         U = x[:-N_SLACK].reshape(self.n, 6)
-        if ok and self._satisfies(A, lba, uba, x):
+        if ok and self._satisfies(prep.A, lba, uba, x):
             self.qp.keep_duals()
         elif ok:
             ok, status = False, "answer violates the QP constraints"
