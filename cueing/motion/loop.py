@@ -254,6 +254,7 @@ class Figure6Loop:
         rec = LoopRecord.allocate(t, signals)
         table, frame_ns = rec.table, rec.frame_ns
         frame_signals = self.washout.frame_signals if signals else None
+        prepare = getattr(self.washout, "prepare", None)            # see :meth:`prepare`
         times, f_rows, w_rows = rec.t.tolist(), list(f), list(w)
         concat = np.concatenate
         try:
@@ -263,7 +264,8 @@ class Figure6Loop:
                 table[k] = concat(row + (frame_signals(),) if signals else row)
                 frame_ns[k] = time.perf_counter_ns() - t0
                 rec.completed = k + 1
-                self.prepare()                   # the command is out: ready the next frame
+                if prepare is not None:          # the command is out: ready the next frame
+                    prepare()
                 if progress is not None:
                     progress(k + 1, n)
         except Exception as exc:                # keep what was computed, say what failed

@@ -72,7 +72,8 @@ class MPCParams(BaseModel):
         "nonlinear program (CasADi Opti, the slow baseline)"))
     deadline_ms: float = Field(8.0, gt=0.0, le=1e4, description=(
         "in real time (cueing live, cueing bench mpc) a solve taking longer than this (ms, "
-        "the whole step) is discarded and counted as late, and the fallback plan is "
+        "the whole step: cues in, command out; a preparation made between frames is not "
+        "counted) is discarded and counted as late, and the fallback plan is "
         "executed; offline runs never look at the clock (their records do not depend on "
         "the machine's speed or load) and refuse the key when a run config gives it"))
     reference_decay: Vec6 = Field((0.0, 0.0, 1.0, 2.0, 2.0, 0.0), description=(
