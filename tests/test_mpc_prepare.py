@@ -152,3 +152,15 @@ def test_a_live_session_prepares_the_mpc_after_each_command(tmp_path):
     lo, hi = session.platform.length_limits
     L = np.array([fr.lengths for fr in frames])
     assert L.size and np.all(L >= lo) and np.all(L <= hi)
+
+
+def test_the_bench_counts_each_frames_preparation_with_its_step():
+    """A frame's work is its step and the preparation made after the step before it (the
+    first frame prepared itself); a run with a failed preparation gives none."""
+    from types import SimpleNamespace
+
+    from cueing.bench.mpc import _work_ms
+
+    run = SimpleNamespace(solve_ms=[1.0, 2.0, 3.0], prepare_ms=[0.5, 0.25, 0.125])
+    assert _work_ms(run) == [1.0, 2.5, 3.25]
+    assert _work_ms(SimpleNamespace(solve_ms=[1.0, 2.0], prepare_ms=[0.5])) is None

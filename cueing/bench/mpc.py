@@ -214,8 +214,8 @@ def bench_mpc(dt: float = 0.01, params=None, profiles=PROFILES, baseline_frames:
                                  baseline_frames, baseline_start)
     ms = np.asarray(ms)
     med = float(np.median(ms))
-    work = np.asarray(ms if work is None else work)
-    med_work = float(np.median(work))
+    work = None if work is None else np.asarray(work)        # None: a preparation failed
+    med_work = med if work is None else float(np.median(work))
     causes: dict = {}
     for r in rows:
         for k, c in r["fallback_causes"].items():
@@ -225,8 +225,9 @@ def bench_mpc(dt: float = 0.01, params=None, profiles=PROFILES, baseline_frames:
             "solver": params["solver"], "preview": params["preview"], "paced": paced,
             "frames": int(ms.size), "solve_ms_median": med,
             "solve_ms_p99": float(np.percentile(ms, 99)), "solve_ms_max": float(ms.max()),
-            "work_ms_median": med_work, "work_ms_p99": float(np.percentile(work, 99)),
-            "work_ms_max": float(work.max()),
+            "work_ms_median": None if work is None else med_work,
+            "work_ms_p99": None if work is None else float(np.percentile(work, 99)),
+            "work_ms_max": None if work is None else float(work.max()),
             "fallbacks": sum(r["fallbacks"] for r in rows), "fallback_causes": causes,
             "limit_violations": sum(r["limit_violations"] for r in rows),
             "limiter_interventions": sum(r["limiter_interventions_mpc"] for r in rows),
@@ -254,13 +255,19 @@ def format_bench_mpc(result) -> str:
                      f"{r['limiter_interventions_mpc']:4d}")
     lines.append(f"all: median {result['solve_ms_median']:.2f} ms, p99 "
                  f"{result['solve_ms_p99']:.2f} ms, max {result['solve_ms_max']:.2f} ms "
-                 f"(the step, cues to command); with the preparation between frames median "
-                 f"{result['work_ms_median']:.2f} ms, p99 {result['work_ms_p99']:.2f} ms; "
+                 f"(the step, cues to command); {_work_text(result)}; "
                  f"baseline (Opti + ipopt) {result['baseline_solve_ms_median']:.1f} ms, "
                  f"speedup {result['speedup_vs_baseline']:.1f}x; "
                  f"score ratio vs classical {result['score_ratio_vs_classical']:.3f}; "
                  f"fallbacks {result['fallbacks']}, violations {result['limit_violations']}")
     return "\n".join(lines)
+
+
+def _work_text(result) -> str:
+    if result.get("work_ms_median") is None:
+        return "the frame's whole work not measured (a preparation failed)"
+    return (f"with the preparation between frames median {result['work_ms_median']:.2f} ms, "
+            f"p99 {result['work_ms_p99']:.2f} ms")
 
 
 def save_plots(out_dir, dt: float = 0.01, params=None, profiles=("takeoff", "turn")) -> list:
