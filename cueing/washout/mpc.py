@@ -174,7 +174,7 @@ class MPCWashout:
         self.iterations_extra = 0                       # second SQP iterations done
         self.solve_ms: list = []
         self.prepare_ms: list = []
-        self._prepared = None                           # (frame, U_bar, Prepared) ahead
+        self._prepared = None                           # (frame, p0, U_bar, Prepared) ahead
         self._iters = 0
         self._inside = True
         self._last = [0.0] * 9
