@@ -214,6 +214,10 @@ def cmd_tune(args) -> int:
 def cmd_bench_sweep(args) -> int:
     from .bench.sweep import bench_sweep, format_bench_sweep
 
+    if args.washout not in ("classical", "adaptive"):
+        print(f"cueing bench sweep: --washout {args.washout!r}: the batched sweep runs the "
+              "classical or the adaptive washout", file=sys.stderr)
+        return 2
     result = bench_sweep(cases=args.cases, seconds=60.0 if args.seconds is None else args.seconds,
                          batch=args.batch, serial=args.serial, washout=args.washout)
     return _print_bench(format_bench_sweep(result), result, args)
@@ -229,7 +233,8 @@ def cmd_bench_mpc(args) -> int:
 def cmd_bench_live(args) -> int:
     from .live.bench import bench_live, format_bench_live
 
-    result = bench_live(seconds=20.0 if args.seconds is None else args.seconds,
+    result = bench_live(washout=args.washout,
+                        seconds=20.0 if args.seconds is None else args.seconds,
                         rounds=args.rounds)
     return _print_bench(format_bench_live(result), result, args)
 
@@ -299,8 +304,10 @@ def _add_live_and_bench_parsers(sub):
                        help="live: rounds of each frame mode, alternating (default: %(default)s)")
     bench.add_argument("--serial", type=int, default=20,
                        help="sweep: cases run one by one as the baseline (default: %(default)s)")
-    bench.add_argument("--washout", choices=["classical", "adaptive"], default="classical",
-                       help="sweep: the washout of the cases (default: %(default)s)")
+    bench.add_argument("--washout", choices=["classical", "adaptive", "mpc"],
+                       default="classical",
+                       help="sweep: the washout of the cases (classical, adaptive); live: "
+                            "the session's (default: %(default)s)")
     bench.add_argument("--back-to-back", action="store_true",
                        help="mpc: frames back to back instead of paced at dt (a host's loop)")
     bench.set_defaults(func=_bench)

@@ -37,9 +37,12 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _round(mode: str, seconds: float, rate: float) -> dict:
-    """One session in ``mode`` against a fresh JSBSim process; its figures."""
+def _round(mode: str, seconds: float, rate: float, washout: str = "classical") -> dict:
+    """One session in ``mode`` with ``washout`` (a type at its defaults; ``classical``: the
+    config's) against a fresh JSBSim process; its figures."""
     data = yaml.safe_load(CONFIG.read_text())
+    if washout != data["washout"]["type"]:
+        data["washout"] = {"type": washout}
     sink = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sink.bind(("127.0.0.1", 0))
     port = _free_port()
@@ -74,13 +77,16 @@ def _round(mode: str, seconds: float, rate: float) -> dict:
             "load": os.getloadavg()[0]}
 
 
-def bench_live(seconds: float = 20.0, rounds: int = 2, rate: float = 120.0) -> dict:
-    """``rounds`` rounds of each mode, alternating; figures per mode and the ratios."""
+def bench_live(seconds: float = 20.0, rounds: int = 2, rate: float = 120.0,
+               washout: str = "classical") -> dict:
+    """``rounds`` rounds of each mode, alternating; figures per mode and the ratios.
+    ``washout``: ``classical`` (the shipped live config's), or a washout type at its
+    defaults (``mpc``: its QP prepared after each sent command, docs/live.md)."""
     rows = []
     for _ in range(rounds):
         for mode in ("clock", "arrival"):
-            rows.append(_round(mode, seconds, rate))
-    out = {"seconds": seconds, "rate_hz": rate, "rounds": rows}
+            rows.append(_round(mode, seconds, rate, washout))
+    out = {"seconds": seconds, "rate_hz": rate, "washout": washout, "rounds": rows}
     for mode in ("clock", "arrival"):
         mine = [r for r in rows if r["mode"] == mode and r["median_ms"] is not None]
         out[mode] = {k: (float(np.median([r[k] for r in mine])) if mine else None)
@@ -96,6 +102,7 @@ def bench_live(seconds: float = 20.0, rounds: int = 2, rate: float = 120.0) -> d
 
 def format_bench_live(result: dict) -> str:
     lines = [f"packet-to-command latency, JSBSim c172p at {result['rate_hz']:g} Hz, "
+             f"{result.get('washout', 'classical')} washout, "
              f"{result['seconds']:g} s of cueing per round:"]
     for r in result["rounds"]:
         fmt = (lambda v: "-" if v is None else f"{v:.3f}")
