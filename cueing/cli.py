@@ -214,10 +214,6 @@ def cmd_tune(args) -> int:
 def cmd_bench_sweep(args) -> int:
     from .bench.sweep import bench_sweep, format_bench_sweep
 
-    if args.washout not in ("classical", "adaptive"):
-        print(f"cueing bench sweep: --washout {args.washout!r}: the batched sweep runs the "
-              "classical or the adaptive washout", file=sys.stderr)
-        return 2
     result = bench_sweep(cases=args.cases, seconds=60.0 if args.seconds is None else args.seconds,
                          batch=args.batch, serial=args.serial, washout=args.washout)
     return _print_bench(format_bench_sweep(result), result, args)

@@ -143,7 +143,8 @@ def test_cli_sweep_and_bench_sweep_json(tmp_path, capsys):
         assert key in last
     assert last["cases"] == 4 and last["frames_per_case"] == 60
     assert main(["bench", "sweep", "--washout", "mpc", "--cases", "4"]) == 2
-    assert "--washout 'mpc'" in capsys.readouterr().err
+    assert "bench sweep --washout: found 'mpc'; expected one of classical, adaptive" \
+        in capsys.readouterr().err
 
 
 def test_tune_finds_the_best_feasible_and_writes_usable_params(tmp_path):

@@ -19,6 +19,7 @@ import time
 
 import numpy as np
 
+from ..errors import ConfigError
 from ..motion.batch import BatchLoop
 from ..runs.build import build_loop, build_platform
 from ..runs.config import config_from_dict
@@ -71,8 +72,13 @@ def bench_sweep(cases: int = 1000, seconds: float = 60.0, dt: float = 1.0 / 60.0
                 batch: int = 1000, serial: int = 20, seed: int = 0,
                 washout: str = "classical") -> dict:
     """Case-frames per second of the batched loop and of cases one by one (same run), for
-    cases of ``washout`` (a key of :data:`WASHOUTS`)."""
+    cases of ``washout`` (a key of :data:`WASHOUTS`; else a ConfigError naming it)."""
     from threadpoolctl import threadpool_limits
+
+    if washout not in WASHOUTS:
+        raise ConfigError(f"found {washout!r}; expected one of {', '.join(WASHOUTS)} (the "
+                          "washouts the batched loop runs)", key="bench sweep --washout",
+                          value=washout)
 
     with threadpool_limits(1):
         cfgs = _case_configs(cases, dt, seed, washout)
