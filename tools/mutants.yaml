@@ -632,6 +632,8 @@ mpc:
   tests:
   - tests/test_washout_axes.py
   - tests/test_mpc_washout.py
+  - tests/test_mpc_prepare.py
+  - tests/test_mpc_qp.py
   mutants:
   - id: mpc-01
     file: cueing/washout/mpc.py
@@ -674,6 +676,21 @@ mpc:
     bug: feedback correction of the initial pose with the wrong sign
     original: p0 = p0 + self.params.feedback_gain * (fb - p0)
     replacement: p0 = p0 + self.params.feedback_gain * (p0 - fb)
+  - id: mpc-09
+    file: cueing/washout/mpc.py
+    bug: a preparation served to the step whatever the state it was made for (stale after feedback)
+    original: 'if ahead is not None and ahead[0] == self._k and ahead[1] is p0:'
+    replacement: 'if ahead is not None:'
+  - id: mpc-10
+    file: cueing/washout/mpc_qp.py
+    bug: the rows of the solve with every row kept from an earlier frame's preparation
+    original: self._every_written = False
+    replacement: 'self._every_written = getattr(self, "_every_written", False)'
+  - id: mpc-11
+    file: cueing/washout/mpc_solver.py
+    bug: the preparation's gradient without the state part (washout, rate, jerk terms)
+    original: prep.g_const + prep.Mt.T @ mt
+    replacement: prep.Mt.T @ mt
 config:
   tests:
   - tests/test_configtypes.py
